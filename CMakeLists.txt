@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(tamp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TAMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TAMP_BUILD_TESTS "Build the test suite" ON)
+option(TAMP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+# Warnings are errors on our own sources only; third-party headers are included as system headers.
+set(TAMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+
+if(TAMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/tamp/version.hpp @ONLY)
+
+file(GLOB_RECURSE TAMP_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER TAMP_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+
+add_library(tamp_lib STATIC ${TAMP_LIB_SOURCES})
+target_include_directories(tamp_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(tamp_lib SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})
+target_link_libraries(tamp_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt PkgConfig::TOMLPP)
+target_compile_options(tamp_lib PRIVATE ${TAMP_WARNINGS})
+
+add_executable(tamp src/cli/main.cpp)
+target_link_libraries(tamp PRIVATE tamp_lib)
+target_compile_options(tamp PRIVATE ${TAMP_WARNINGS})
+
+if(TAMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TAMP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,54 @@
+// Throughput of the contact-law kernels and of the neighbour search (Google Benchmark).
+// Run: build/release/bench/tamp_microbench
+#include <benchmark/benchmark.h>
+
+#include "contact/effective.hpp"
+#include "contact/hertz_mindlin.hpp"
+#include "core/rng.hpp"
+#include "engine/neighbour_search.hpp"
+
+using namespace tamp;
+
+static void BM_HertzMindlinEvaluate(benchmark::State& state) {
+  const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
+  contact::HertzMindlin::Params p;
+  p.e_eff = contact::effective_youngs_modulus(m, m);
+  p.g_eff = contact::effective_shear_modulus(m, m);
+  p.beta = contact::damping_beta(0.5);
+  p.friction = 0.5;
+  Rng rng(1);
+  std::vector<contact::Kinematics> ks(1024);
+  for (auto& k : ks) {
+    k.overlap = rng.uniform(1e-7, 1e-5);
+    k.overlap_rate = rng.uniform(-1e-3, 1e-3);
+    k.normal = {0.0, 0.0, 1.0};
+    k.v_tangential = {rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), 0.0};
+    k.r_eff = 2.5e-4;
+    k.m_eff = 6.5e-7;
+    k.dt = 2.5e-6;
+  }
+  std::vector<contact::HertzMindlin::State> s(ks.size());
+  for (auto _ : state) {
+    for (std::size_t c = 0; c < ks.size(); ++c) {
+      const auto [f, next] = contact::evaluate(p, s[c], ks[c]);
+      s[c] = next;
+      benchmark::DoNotOptimize(f);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(ks.size()));
+}
+BENCHMARK(BM_HertzMindlinEvaluate);
+
+static void BM_NeighbourCells(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Rng rng(2);
+  std::vector<Vec3> x(n);
+  std::vector<double> r(n, 5e-4);
+  const double box = 1e-3 * std::cbrt(static_cast<double>(n)) * 1.2;
+  for (auto& p : x) p = {rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)};
+  for (auto _ : state) benchmark::DoNotOptimize(engine::find_pairs_cells(x, r, 1e-4));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+}
+BENCHMARK(BM_NeighbourCells)->Arg(10000)->Arg(50000);
+
+BENCHMARK_MAIN();

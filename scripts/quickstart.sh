@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The README's first command: install dependencies, build tamp in Release, run the default example.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+scripts/build.sh release
+./build/release/tamp run examples/die_compaction.toml --force
+/usr/bin/python3 scripts/plot_compaction.py out/die_compaction

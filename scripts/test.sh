@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The README's second command (and what CI runs): install dependencies, build, and run the whole
+# test suite in Release, then the fast tests again under AddressSanitizer + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+scripts/check_format.sh
+scripts/build.sh release
+ctest --preset release -j "$(nproc)"
+scripts/build.sh asan
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan -j "$(nproc)"

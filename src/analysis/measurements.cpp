@@ -1,0 +1,61 @@
+#include "analysis/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/deterministic_sum.hpp"
+
+namespace tamp::analysis {
+
+double solid_volume(const engine::ParticleStore& p) {
+  return engine::deterministic_sum<double>(p.size(), [&](std::size_t i) {
+    return (4.0 / 3.0) * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
+  });
+}
+
+double bed_top(const engine::ParticleStore& p) {
+  double top = -std::numeric_limits<double>::infinity();
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) reduction(max : top) if (n >= 4096)
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.x[i].z + p.radius[i]);
+  return top;
+}
+
+double potential_energy(const engine::World& w, double z_ref) {
+  const auto& p = w.particles;
+  const Vec3 g = w.settings().gravity;
+  return engine::deterministic_sum<double>(p.size(), [&](std::size_t i) {
+    return -p.mass[i] * dot(g, p.x[i] - Vec3{0.0, 0.0, z_ref});
+  });
+}
+
+Measurements measure(const engine::World& world, const DieWalls& die, double solid) {
+  Measurements m;
+  const auto& walls = world.walls;
+  m.time = world.time();
+  m.upper_z = walls[die.upper].point.z;
+  m.lower_z = walls[die.lower].point.z;
+  m.upper_force = walls[die.upper].force.z;  // particles push the upper punch up
+  m.lower_force = -walls[die.lower].force.z; // and the lower punch down
+  const double area = die.punch_area();
+  m.upper_pressure = m.upper_force / area;
+  m.lower_pressure = m.lower_force / area;
+  m.mean_pressure = 0.5 * (m.upper_pressure + m.lower_pressure);
+  const std::size_t n = world.particles.size();
+  if (n > 0) {
+    m.bed_height = std::max(0.0, bed_top(world.particles) - m.lower_z);
+    if (m.bed_height > 0) m.relative_density = solid / (area * m.bed_height);
+    if (m.bed_height > 0)
+      m.wall_pressure = walls[die.die].normal_force_sum /
+                        (2.0 * 3.14159265358979323846 * die.radius * m.bed_height);
+  }
+  m.kinetic_energy = world.kinetic_energy();
+  m.potential_energy = potential_energy(world, m.lower_z);
+  m.contacts = world.touching_pairs();
+  for (const auto& w : walls) m.wall_contacts += w.contacts;
+  m.coordination = n > 0 ? 2.0 * static_cast<double>(m.contacts) / static_cast<double>(n) : 0.0;
+  return m;
+}
+
+} // namespace tamp::analysis

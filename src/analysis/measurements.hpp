@@ -1,0 +1,39 @@
+#pragma once
+// What a compaction user reads off a die at one instant: punch positions, forces and pressures,
+// the radial die-wall pressure, bed height and relative density, energies and contact counts.
+#include <cstddef>
+
+#include "engine/world.hpp"
+
+namespace tamp::analysis {
+
+// Which walls of the world form the die.
+struct DieWalls {
+  std::size_t lower = 0, die = 0, upper = 0;
+  double radius = 0.0; // [m]
+  double punch_area() const noexcept { return 3.14159265358979323846 * radius * radius; }
+};
+
+struct Measurements {
+  double time = 0.0;
+  double upper_z = 0.0, lower_z = 0.0; // punch faces [m]
+  double upper_force = 0.0,
+         lower_force = 0.0; // compressive force on each punch [N], >= 0 when pressed
+  double upper_pressure = 0.0, lower_pressure = 0.0, mean_pressure = 0.0; // [Pa]
+  double wall_pressure = 0.0;    // mean radial pressure on the die wall over the bed height [Pa]
+  double bed_height = 0.0;       // top of the highest particle above the lower punch [m]
+  double relative_density = 0.0; // solid volume / (die area x bed height) [-]
+  double kinetic_energy = 0.0;   // translational + rotational [J]
+  double potential_energy = 0.0; // gravitational, above the lower punch [J]
+  std::size_t contacts = 0;      // particle-particle contacts
+  std::size_t wall_contacts = 0; // particle-wall contacts (all walls)
+  double coordination = 0.0;     // 2 x particle-particle contacts / particles
+};
+
+double solid_volume(const engine::ParticleStore& p);
+double bed_top(const engine::ParticleStore& p); // max(z + r) [m]
+double potential_energy(const engine::World& w, double z_ref);
+
+Measurements measure(const engine::World& world, const DieWalls& die, double solid_volume);
+
+} // namespace tamp::analysis

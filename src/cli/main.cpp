@@ -1,0 +1,107 @@
+// tamp: DEM for powder die compaction. Commands: run, check, bench.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "cli/peer_benchmark.hpp"
+#include "core/diagnostics.hpp"
+#include "io/case_file.hpp"
+#include "process/simulation.hpp"
+#include "tamp/version.hpp"
+
+namespace {
+
+constexpr int kInputError = 2;
+constexpr int kRunError = 3;
+
+int run_command(const std::string& case_path, const tamp::process::RunOptions& opts) {
+  const tamp::io::Model model = tamp::io::load_case(case_path);
+  const auto s = tamp::process::run_case(model, opts);
+  fmt::print("tamp {}: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s)\n",
+             tamp::kVersion, s.particles, s.steps, s.wall_clock, s.particle_steps_per_second);
+  fmt::print(
+      "  peak punch pressure {:.4g} Pa ({:.4g} N), max relative density {:.4f}, final {:.4f}, "
+      "axial elastic recovery {:.4f}\n",
+      s.peak_pressure, s.peak_force, s.max_relative_density, s.final_relative_density,
+      s.axial_elastic_recovery);
+  for (const auto& w : s.warnings) fmt::print(stderr, "warning: {}\n", w);
+  fmt::print("  results in {}/ (timeseries.csv, summary.json, particles.pvd)\n", s.out_dir);
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tamp: discrete element simulation of powder die compaction"};
+  app.set_version_flag("--version", std::string(tamp::kVersion));
+  app.require_subcommand(1);
+
+  std::string case_path;
+  tamp::process::RunOptions run_opts;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "run a case file");
+  run->add_option("case", case_path, "case file (TOML)")->required();
+  run->add_flag("--force", run_opts.force, "overwrite an existing output directory");
+  run->add_option("--threads", run_opts.threads,
+                  "OpenMP threads (default: the case's, else all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_option("--output", run_opts.out_dir,
+                  "output directory (default: the case's [output] dir)");
+  run->add_flag("--quiet", quiet, "no progress line");
+
+  std::string check_path;
+  auto* check = app.add_subcommand("check", "validate a case file and print the resolved case");
+  check->add_option("case", check_path, "case file (TOML)")->required();
+
+  tamp::cli::BenchOptions bench_opts;
+  auto* bench =
+      app.add_subcommand("bench", "the reference die-compaction benchmark of shared/peers");
+  bench
+      ->add_option("--pack", bench_opts.pack,
+                   "PREFIX of dump2pack.py output (PREFIX.data, PREFIX.vars)")
+      ->required();
+  bench->add_option("--threads", bench_opts.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  bench->add_option("--steps", bench_opts.timed_steps, "timed compaction steps")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--warmup", bench_opts.warmup_steps, "untimed steps with the punch at rest")
+      ->check(CLI::NonNegativeNumber);
+  bench
+      ->add_option("--coulomb-limit", bench_opts.coulomb_limit, "spring (LIGGGHTS parity) or total")
+      ->check(CLI::IsMember({"spring", "total"}));
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) {
+      run_opts.progress = !quiet;
+      return run_command(case_path, run_opts);
+    }
+    if (*check) {
+      const auto model = tamp::io::load_case(check_path);
+      fmt::print("{}", tamp::io::describe(model));
+      return 0;
+    }
+    if (*bench) {
+      const auto r = tamp::cli::run_peer_benchmark(bench_opts);
+      fmt::print("tamp bench: N = {}, threads = {}, {} timed steps in {:.3f} s\n", r.particles,
+                 bench_opts.threads, bench_opts.timed_steps, r.seconds);
+      fmt::print("  particle-steps/s = {:.4g}, punch force = {:.4g} N, particle contacts = {}\n",
+                 r.particle_steps_per_second, r.punch_force, r.contacts);
+      fmt::print(
+          "RESULT code=tamp N={} threads={} steps={} seconds={:.6g} psps={:.6g} Fpunch_N={:.8g} "
+          "contacts={} zpunch={:.8g}\n",
+          r.particles, bench_opts.threads, bench_opts.timed_steps, r.seconds,
+          r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z);
+      return 0;
+    }
+  } catch (const tamp::InputError& e) {
+    fmt::print(stderr, "{}", e.what());
+    return kInputError;
+  } catch (const tamp::RunError& e) {
+    fmt::print(stderr, "\nerror: {}\n", e.what());
+    return kRunError;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "\nerror: {}\n", e.what());
+    return kRunError;
+  }
+  return 0;
+}

@@ -1,0 +1,100 @@
+#include "cli/peer_benchmark.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <omp.h>
+#include <sstream>
+
+#include "contact/effective.hpp"
+#include "core/diagnostics.hpp"
+#include "engine/world.hpp"
+#include "io/packing_file.hpp"
+
+namespace tamp::cli {
+
+namespace {
+
+std::map<std::string, double> read_vars(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw RunError(
+        fmt::format("cannot open '{}' (written by dump2pack.py next to the .data file)", path));
+  std::map<std::string, double> vars;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream w(line);
+    std::string kw, name, style;
+    double value = 0.0;
+    if (w >> kw >> name >> style >> value && kw == "variable" && style == "equal")
+      vars[name] = value;
+  }
+  for (const char* need : {"Rdie", "zp0", "vp"})
+    if (!vars.count(need))
+      throw RunError(fmt::format("'{}' does not define variable {}", path, need));
+  return vars;
+}
+
+} // namespace
+
+BenchResult run_peer_benchmark(const BenchOptions& o) {
+  omp_set_num_threads(o.threads);
+  const auto vars = read_vars(o.pack + ".vars");
+  Diagnostics diag;
+  const auto packing = io::read_packing(o.pack + ".data", diag);
+  if (!diag.ok()) throw InputError(diag);
+
+  // The peers' case: E = 1e8 Pa, nu = 0.3, rho = 2500 kg/m^3, e = 0.5, mu = 0.5, same material for
+  // particles and walls, dt = 2.5e-6 s, skin 0.1 mm, gravity 9.81 m/s^2 along -z.
+  const contact::ElasticMaterial glass{1.0e8, 0.3, 2500.0};
+  contact::HertzMindlin::Params hm;
+  hm.e_eff = contact::effective_youngs_modulus(glass, glass);
+  hm.g_eff = contact::effective_shear_modulus(glass, glass);
+  hm.beta = contact::damping_beta(0.5);
+  hm.friction = 0.5;
+  hm.coulomb_limit =
+      o.coulomb_limit == "total" ? contact::CoulombLimit::total : contact::CoulombLimit::spring;
+  engine::EngineSettings settings{2.5e-6, {0.0, 0.0, -9.81}, 1.0e-4};
+  engine::World world(settings, 1, {contact::ContactModel{hm, 0.0}}, {0});
+  for (const auto& p : packing) world.add_particle(p.id, p.x, 0.5 * p.diameter, 2500.0, 0);
+
+  engine::Wall floor;
+  floor.name = "floor";
+  floor.inward = {0.0, 0.0, 1.0};
+  floor.set_motion({}, 0.0);
+  engine::Wall die;
+  die.name = "die";
+  die.shape = engine::WallShape::cylinder_inner;
+  die.radius = vars.at("Rdie");
+  die.set_motion({}, 0.0);
+  engine::Wall punch;
+  punch.name = "punch";
+  punch.point = {0.0, 0.0, vars.at("zp0")};
+  punch.inward = {0.0, 0.0, -1.0};
+  punch.set_motion({}, 0.0);
+  world.add_wall(floor);
+  world.add_wall(die);
+  world.add_wall(punch);
+  const std::size_t ip = 2;
+
+  for (long s = 0; s < o.warmup_steps; ++s) world.step();
+  engine::WallMotion down;
+  down.kind = engine::WallMotion::Kind::velocity;
+  down.velocity = -vars.at("vp");
+  world.walls[ip].set_motion(down, world.time());
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long s = 0; s < o.timed_steps; ++s) world.step();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  BenchResult r;
+  r.particles = world.particles.size();
+  r.seconds = secs;
+  r.particle_steps_per_second =
+      static_cast<double>(r.particles) * static_cast<double>(o.timed_steps) / secs;
+  r.punch_force = world.walls[ip].force.z;
+  r.contacts = world.touching_pairs();
+  r.punch_z = world.walls[ip].point.z;
+  return r;
+}
+
+} // namespace tamp::cli

@@ -1,0 +1,28 @@
+#pragma once
+// `tamp bench`: the reference benchmark of shared/peers (monodisperse Hertz-Mindlin die compaction
+// from a settled packing), set up exactly as the LIGGGHTS and LAMMPS decks there, so the three
+// codes can be timed side by side on one machine.
+#include <string>
+
+namespace tamp::cli {
+
+struct BenchOptions {
+  std::string pack; // PREFIX of dump2pack.py output: PREFIX.data and PREFIX.vars
+  int threads = 1;
+  long warmup_steps = 1000;             // punch at rest, untimed (contact history builds up)
+  long timed_steps = 10000;             // punch moving down, timed
+  std::string coulomb_limit = "spring"; // LIGGGHTS' choice, for parity
+};
+
+struct BenchResult {
+  std::size_t particles = 0;
+  double seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  double punch_force = 0.0; // z-force of the particles on the punch [N]
+  std::size_t contacts = 0; // particle-particle contacts at the last step
+  double punch_z = 0.0;
+};
+
+BenchResult run_peer_benchmark(const BenchOptions& options);
+
+} // namespace tamp::cli

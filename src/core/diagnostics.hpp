@@ -1,0 +1,46 @@
+#pragma once
+// Problems found in user input. Input is validated in one pass and every problem is collected, so
+// that a user fixes a broken case file in one edit instead of one error per run.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tamp {
+
+struct Problem {
+  std::string file;
+  int line = 0; // 0 when the problem has no single line (a missing key: the table's line is used)
+  std::string key;
+  std::string message;
+};
+
+class Diagnostics {
+public:
+  void error(std::string file, int line, std::string key, std::string message) {
+    problems_.push_back({std::move(file), line, std::move(key), std::move(message)});
+  }
+  bool ok() const noexcept { return problems_.empty(); }
+  const std::vector<Problem>& problems() const noexcept { return problems_; }
+  std::string format() const;
+
+private:
+  std::vector<Problem> problems_;
+};
+
+// Thrown once all problems of an input have been collected.
+class InputError : public std::runtime_error {
+public:
+  explicit InputError(const Diagnostics& d) : std::runtime_error(d.format()), diagnostics_(d) {}
+  const Diagnostics& diagnostics() const noexcept { return diagnostics_; }
+
+private:
+  Diagnostics diagnostics_;
+};
+
+// A failure while the simulation runs (an impossible fill, a lost particle, an instability).
+class RunError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+} // namespace tamp

@@ -1,0 +1,85 @@
+#include "core/table1d.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <string_view>
+
+namespace tamp {
+
+namespace {
+
+bool parse_double(std::string_view s, double& out) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  if (s.empty()) return false;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc{} && end == s.data() + s.size() && std::isfinite(out);
+}
+
+} // namespace
+
+Table1D Table1D::read_csv(const std::string& path, Diagnostics& diag) {
+  std::ifstream in(path);
+  if (!in) {
+    diag.error(path, 0, "", "cannot open the table file (does it exist?)");
+    return {};
+  }
+  std::vector<double> xs, ys;
+  std::string line;
+  int lineno = 0;
+  bool seen_data = false;
+  const std::size_t problems_before = diag.problems().size();
+  while (std::getline(in, line)) {
+    ++lineno;
+    std::string_view v(line);
+    if (const auto hash = v.find('#'); hash != std::string_view::npos) v = v.substr(0, hash);
+    if (v.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+    const auto comma = v.find(',');
+    double x = 0.0, y = 0.0;
+    const bool two_numbers =
+        comma != std::string_view::npos && v.find(',', comma + 1) == std::string_view::npos &&
+        parse_double(v.substr(0, comma), x) && parse_double(v.substr(comma + 1), y);
+    if (!two_numbers) {
+      if (!seen_data && xs.empty() && lineno == 1) continue; // a header line
+      diag.error(path, lineno, "",
+                 fmt::format("expected two finite numbers 'x,y', got '{}'", line));
+      continue;
+    }
+    seen_data = true;
+    if (!xs.empty() && !(x > xs.back()))
+      diag.error(
+          path, lineno, "",
+          fmt::format("the first column must increase strictly ({} after {})", x, xs.back()));
+    xs.push_back(x);
+    ys.push_back(y);
+  }
+  if (xs.size() < 2 && diag.problems().size() == problems_before)
+    diag.error(path, 0, "", "a table needs at least two data rows");
+  return Table1D(std::move(xs), std::move(ys));
+}
+
+std::size_t Table1D::segment(double x) const noexcept {
+  const auto it = std::upper_bound(x_.begin(), x_.end(), x);
+  const auto k = static_cast<std::size_t>(it - x_.begin());
+  return std::clamp<std::size_t>(k, 1, x_.size() - 1) - 1;
+}
+
+double Table1D::operator()(double x) const noexcept {
+  if (x <= x_.front()) return y_.front();
+  if (x >= x_.back()) return y_.back();
+  const std::size_t k = segment(x);
+  const double t = (x - x_[k]) / (x_[k + 1] - x_[k]);
+  return y_[k] + t * (y_[k + 1] - y_[k]);
+}
+
+double Table1D::slope(double x) const noexcept {
+  if (x < x_.front() || x >= x_.back()) return 0.0;
+  const std::size_t k = segment(x);
+  return (y_[k + 1] - y_[k]) / (x_[k + 1] - x_[k]);
+}
+
+} // namespace tamp

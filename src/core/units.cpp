@@ -1,0 +1,91 @@
+#include "core/units.hpp"
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace tamp {
+
+namespace {
+
+struct UnitRow {
+  std::string_view symbol;
+  Dimension dimension;
+  double to_si;
+};
+
+// clang-format off
+constexpr std::array kUnits = {
+  UnitRow{"m", Dimension::length, 1.0},        UnitRow{"cm", Dimension::length, 1e-2},
+  UnitRow{"mm", Dimension::length, 1e-3},      UnitRow{"um", Dimension::length, 1e-6},
+  UnitRow{"µm", Dimension::length, 1e-6},      UnitRow{"nm", Dimension::length, 1e-9},
+  UnitRow{"s", Dimension::time, 1.0},          UnitRow{"ms", Dimension::time, 1e-3},
+  UnitRow{"us", Dimension::time, 1e-6},        UnitRow{"µs", Dimension::time, 1e-6},
+  UnitRow{"kg", Dimension::mass, 1.0},         UnitRow{"g", Dimension::mass, 1e-3},
+  UnitRow{"mg", Dimension::mass, 1e-6},
+  UnitRow{"kg/m3", Dimension::density, 1.0},   UnitRow{"kg/m^3", Dimension::density, 1.0},
+  UnitRow{"g/cm3", Dimension::density, 1e3},   UnitRow{"g/cm^3", Dimension::density, 1e3},
+  UnitRow{"Pa", Dimension::pressure, 1.0},     UnitRow{"kPa", Dimension::pressure, 1e3},
+  UnitRow{"MPa", Dimension::pressure, 1e6},    UnitRow{"GPa", Dimension::pressure, 1e9},
+  UnitRow{"m/s", Dimension::velocity, 1.0},    UnitRow{"mm/s", Dimension::velocity, 1e-3},
+  UnitRow{"m/s2", Dimension::acceleration, 1.0}, UnitRow{"m/s^2", Dimension::acceleration, 1.0},
+  UnitRow{"N", Dimension::force, 1.0},         UnitRow{"kN", Dimension::force, 1e3},
+  UnitRow{"mN", Dimension::force, 1e-3},
+};
+// clang-format on
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+} // namespace
+
+std::string_view si_unit(Dimension d) noexcept {
+  switch (d) {
+  case Dimension::dimensionless:
+    return "1 (dimensionless)";
+  case Dimension::length:
+    return "m";
+  case Dimension::time:
+    return "s";
+  case Dimension::mass:
+    return "kg";
+  case Dimension::density:
+    return "kg/m^3";
+  case Dimension::pressure:
+    return "Pa";
+  case Dimension::velocity:
+    return "m/s";
+  case Dimension::acceleration:
+    return "m/s^2";
+  case Dimension::force:
+    return "N";
+  }
+  return "?";
+}
+
+ParsedQuantity parse_quantity(std::string_view text, Dimension d) {
+  text = trim(text);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{} || end == text.data())
+    return {0.0, fmt::format("'{}' does not start with a number", text)};
+  if (!std::isfinite(value)) return {0.0, fmt::format("'{}' is not a finite number", text)};
+  const std::string_view unit = trim(std::string_view(end, text.data() + text.size() - end));
+  if (unit.empty()) return {value, {}};
+  for (const auto& row : kUnits) {
+    if (row.symbol != unit) continue;
+    if (row.dimension != d)
+      return {0.0, fmt::format("unit '{}' is a unit of {}, but this key expects {}", unit,
+                               si_unit(row.dimension), si_unit(d))};
+    return {value * row.to_si, {}};
+  }
+  return {0.0, fmt::format("unknown unit '{}' (expected {} or a multiple such as mm, MPa, ms)",
+                           unit, si_unit(d))};
+}
+
+} // namespace tamp

@@ -1,0 +1,39 @@
+#include "engine/contact_store.hpp"
+
+namespace tamp::engine {
+
+void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles) {
+  std::vector<contact::LawState> new_state(new_pairs.size());
+  std::vector<std::uint8_t> new_touching(new_pairs.size(), 0);
+  // Both lists are sorted: one merge pass carries the history over.
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < new_pairs.size(); ++b) {
+    while (a < pairs.size() && pairs[a] < new_pairs[b]) ++a;
+    if (a < pairs.size() && pairs[a] == new_pairs[b]) {
+      new_state[b] = state[a];
+      new_touching[b] = touching[a];
+    }
+  }
+  pairs = std::move(new_pairs);
+  state = std::move(new_state);
+  touching = std::move(new_touching);
+  force_on_j.assign(pairs.size(), Vec3{});
+  torque_i.assign(pairs.size(), Vec3{});
+  torque_j.assign(pairs.size(), Vec3{});
+  normal_force.assign(pairs.size(), 0.0);
+
+  offset.assign(n_particles + 1, 0);
+  for (const auto& p : pairs) {
+    ++offset[p.i + 1];
+    ++offset[p.j + 1];
+  }
+  for (std::size_t k = 0; k < n_particles; ++k) offset[k + 1] += offset[k];
+  pair_of.resize(offset[n_particles]);
+  std::vector<std::uint32_t> cursor(offset.begin(), offset.end() - 1);
+  for (std::uint32_t k = 0; k < pairs.size(); ++k) {
+    pair_of[cursor[pairs[k].i]++] = k;
+    pair_of[cursor[pairs[k].j]++] = k;
+  }
+}
+
+} // namespace tamp::engine

@@ -1,0 +1,30 @@
+#pragma once
+// Particle-particle contacts in canonical (i < j) order, with per-contact law history that
+// survives neighbour-list rebuilds, and the per-contact results of the current step. Each particle
+// has a fixed-order list of its contacts (CSR) so that force sums do not depend on threads.
+#include <cstdint>
+#include <vector>
+
+#include "contact/contact_model.hpp"
+#include "engine/neighbour_search.hpp"
+
+namespace tamp::engine {
+
+struct ContactStore {
+  std::vector<PairIndex> pairs;
+  std::vector<contact::LawState> state;
+  std::vector<std::uint8_t> touching;
+  // Results of the last force evaluation.
+  std::vector<Vec3> force_on_j; // the force on i is its negative
+  std::vector<Vec3> torque_i, torque_j;
+  std::vector<double> normal_force;
+  // CSR: the pairs of particle p are pair_of[offset[p] .. offset[p+1]), in increasing pair order.
+  std::vector<std::uint32_t> offset, pair_of;
+
+  std::size_t size() const noexcept { return pairs.size(); }
+
+  // Replaces the candidate list, carrying over the history of pairs present in both lists.
+  void rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles);
+};
+
+} // namespace tamp::engine

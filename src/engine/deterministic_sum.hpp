@@ -1,0 +1,31 @@
+#pragma once
+// Sums that give the same bits on any thread count: partial sums over fixed-size blocks (the
+// block boundaries do not depend on the number of threads), then a serial sum of the partials.
+#include <cstddef>
+#include <vector>
+
+namespace tamp::engine {
+
+inline constexpr std::size_t kSumBlock = 4096;
+
+template <class T, class F> T deterministic_sum(std::size_t n, F term) {
+  const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
+  if (blocks <= 1) { // one block: the same bits without the allocation
+    T s{};
+    for (std::size_t i = 0; i < n; ++i) s += term(i);
+    return T{} + s;
+  }
+  std::vector<T> partial(blocks, T{});
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    T s{};
+    const std::size_t end = (b + 1) * kSumBlock < n ? (b + 1) * kSumBlock : n;
+    for (std::size_t i = b * kSumBlock; i < end; ++i) s += term(i);
+    partial[b] = s;
+  }
+  T total{};
+  for (const T& p : partial) total += p;
+  return total;
+}
+
+} // namespace tamp::engine

@@ -1,0 +1,112 @@
+#include "engine/neighbour_search.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <omp.h>
+
+namespace tamp::engine {
+
+namespace {
+
+bool near(const Vec3& a, const Vec3& b, double reach) {
+  return norm2(b - a) < reach * reach;
+}
+
+} // namespace
+
+std::vector<PairIndex> find_pairs_brute_force(const std::vector<Vec3>& x,
+                                              const std::vector<double>& r, double skin) {
+  std::vector<PairIndex> out;
+  const auto n = static_cast<std::uint32_t>(x.size());
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j)
+      if (near(x[i], x[j], r[i] + r[j] + skin)) out.push_back({i, j});
+  return out;
+}
+
+std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::vector<double>& r,
+                                        double skin) {
+  const std::size_t n = x.size();
+  if (n < 2) return {};
+  Vec3 lo = x[0], hi = x[0];
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = {std::min(lo.x, x[i].x), std::min(lo.y, x[i].y), std::min(lo.z, x[i].z)};
+    hi = {std::max(hi.x, x[i].x), std::max(hi.y, x[i].y), std::max(hi.z, x[i].z)};
+    r_max = std::max(r_max, r[i]);
+  }
+  double cell = 2.0 * r_max + skin;
+  // A stray particle far away must not make the grid explode: grow the cells until the grid has
+  // at most ~4 cells per particle.
+  auto dims = [&](double c) {
+    return std::array<long, 3>{static_cast<long>((hi.x - lo.x) / c) + 1,
+                               static_cast<long>((hi.y - lo.y) / c) + 1,
+                               static_cast<long>((hi.z - lo.z) / c) + 1};
+  };
+  auto d = dims(cell);
+  const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
+  while (static_cast<double>(d[0]) * static_cast<double>(d[1]) * static_cast<double>(d[2]) >
+         max_cells) {
+    cell *= 1.25;
+    d = dims(cell);
+  }
+  const long nx = d[0], ny = d[1], nz = d[2];
+  const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
+  std::vector<long> cx(n), cy(n), cz(n);
+  std::vector<std::uint32_t> cell_start(ncell + 1, 0), members(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cx[i] = std::min(nx - 1, static_cast<long>((x[i].x - lo.x) / cell));
+    cy[i] = std::min(ny - 1, static_cast<long>((x[i].y - lo.y) / cell));
+    cz[i] = std::min(nz - 1, static_cast<long>((x[i].z - lo.z) / cell));
+    ++cell_start[static_cast<std::size_t>((cz[i] * ny + cy[i]) * nx + cx[i]) + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      members[fill[static_cast<std::size_t>((cz[i] * ny + cy[i]) * nx + cx[i])]++] =
+          static_cast<std::uint32_t>(i);
+  }
+
+  // Each thread takes one contiguous range of i (schedule(static)), so concatenating the
+  // per-thread lists in thread order keeps the (i, j) order.
+  const int nthreads = omp_get_max_threads();
+  std::vector<std::vector<PairIndex>> local(static_cast<std::size_t>(nthreads));
+#pragma omp parallel num_threads(nthreads)
+  {
+    auto& mine = local[static_cast<std::size_t>(omp_get_thread_num())];
+    std::vector<std::uint32_t> js;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      js.clear();
+      for (long dz = -1; dz <= 1; ++dz) {
+        const long z = cz[i] + dz;
+        if (z < 0 || z >= nz) continue;
+        for (long dy = -1; dy <= 1; ++dy) {
+          const long y = cy[i] + dy;
+          if (y < 0 || y >= ny) continue;
+          for (long dx = -1; dx <= 1; ++dx) {
+            const long xx = cx[i] + dx;
+            if (xx < 0 || xx >= nx) continue;
+            const auto c = static_cast<std::size_t>((z * ny + y) * nx + xx);
+            for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+              const std::uint32_t j = members[k];
+              if (j > i && near(x[i], x[j], r[i] + r[j] + skin)) js.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(js.begin(), js.end());
+      for (const std::uint32_t j : js) mine.push_back({static_cast<std::uint32_t>(i), j});
+    }
+  }
+  std::size_t total = 0;
+  for (const auto& l : local) total += l.size();
+  std::vector<PairIndex> out;
+  out.reserve(total);
+  for (const auto& l : local) out.insert(out.end(), l.begin(), l.end());
+  return out;
+}
+
+} // namespace tamp::engine

@@ -1,0 +1,40 @@
+#pragma once
+// Particles as a structure of arrays: each property is one contiguous array, indexed by the
+// particle's slot. Slots are dense; `id` is the user-visible identity (kept across re-ordering).
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace tamp::engine {
+
+struct ParticleStore {
+  std::vector<Vec3> x;         // position [m]
+  std::vector<Vec3> v;         // velocity [m/s]
+  std::vector<Vec3> omega;     // angular velocity [rad/s]
+  std::vector<Vec3> force;     // total force of the current step [N]
+  std::vector<Vec3> torque;    // total torque of the current step [N m]
+  std::vector<double> radius;  // [m]
+  std::vector<double> mass;    // [kg]
+  std::vector<double> inertia; // I = 2/5 m R^2 [kg m^2]
+  std::vector<std::uint16_t> material;
+  std::vector<std::int64_t> id;
+
+  std::size_t size() const noexcept { return x.size(); }
+
+  void add(std::int64_t pid, const Vec3& pos, double r, double density, std::uint16_t mat) {
+    const double m = density * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
+    x.push_back(pos);
+    v.push_back({});
+    omega.push_back({});
+    force.push_back({});
+    torque.push_back({});
+    radius.push_back(r);
+    mass.push_back(m);
+    inertia.push_back(0.4 * m * r * r);
+    material.push_back(mat);
+    id.push_back(pid);
+  }
+};
+
+} // namespace tamp::engine

@@ -1,0 +1,251 @@
+#include "engine/world.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "core/diagnostics.hpp"
+#include "engine/deterministic_sum.hpp"
+
+namespace tamp::engine {
+
+namespace {
+// Below this many items a loop runs serially: forking threads costs more than it saves.
+constexpr std::size_t kParallelMin = 512;
+} // namespace
+
+World::World(EngineSettings settings, std::size_t n_materials,
+             std::vector<contact::ContactModel> models, std::vector<int> model_of_pair)
+    : settings_(settings), n_materials_(n_materials), models_(std::move(models)),
+      model_of_pair_(std::move(model_of_pair)) {}
+
+void World::add_wall(Wall w) {
+  walls.push_back(std::move(w));
+  WallContacts wc;
+  const std::size_t n = particles.size();
+  wc.state.resize(n);
+  wc.touching.assign(n, 0);
+  wc.force_on_wall.assign(n, Vec3{});
+  wc.normal_force.assign(n, 0.0);
+  wall_contacts_.push_back(std::move(wc));
+  forces_valid_ = false;
+}
+
+void World::add_particle(std::int64_t id, const Vec3& x, double radius, double density,
+                         std::uint16_t material) {
+  particles.add(id, x, radius, density, material);
+  for (auto& wc : wall_contacts_) {
+    wc.state.emplace_back();
+    wc.touching.push_back(0);
+    wc.force_on_wall.push_back({});
+    wc.normal_force.push_back(0.0);
+  }
+  rebuild_pending_ = true;
+  forces_valid_ = false;
+}
+
+std::size_t World::wall_index(const std::string& name) const {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].name == name) return w;
+  throw RunError(fmt::format("internal: no wall named '{}'", name));
+}
+
+bool World::needs_rebuild() const {
+  if (rebuild_pending_) return true;
+  const double limit2 = 0.25 * settings_.skin * settings_.skin; // moved more than half the skin
+  const std::size_t n = particles.size();
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i)
+    if (norm2(particles.x[i] - x_at_build_[i]) > limit2) moved = 1;
+  return moved != 0;
+}
+
+void World::rebuild_neighbours() {
+  const std::size_t n = particles.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = particles.x[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      throw RunError(fmt::format(
+          "particle {} has a non-finite position at t = {:.6g} s (step {}): the simulation became "
+          "unstable. Likely causes: a time step too large for the contact stiffness, or overlaps "
+          "beyond the law's validity",
+          particles.id[i], time_, steps_));
+  }
+  contacts_.rebuild(find_pairs_cells(particles.x, particles.radius, settings_.skin), n);
+  x_at_build_ = particles.x;
+  rebuild_pending_ = false;
+  ++rebuilds_;
+}
+
+void World::compute_pair_forces() {
+  const auto& p = particles;
+  auto& c = contacts_;
+  const std::size_t np = c.size();
+  const double dt = settings_.dt;
+  std::size_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching) if (np >= kParallelMin)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
+    const Vec3 d = p.x[j] - p.x[i];
+    const double rsum = p.radius[i] + p.radius[j];
+    const double dist2 = norm2(d);
+    if (dist2 >= rsum * rsum) {
+      c.touching[k] = 0;
+      c.state[k] = {}; // contact lost: its history is deleted (physics/contact-laws.md M1)
+      c.force_on_j[k] = {};
+      c.torque_i[k] = {};
+      c.torque_j[k] = {};
+      c.normal_force[k] = 0.0;
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const Vec3 n = d * (1.0 / dist);
+    const double overlap = rsum - dist;
+    const Vec3 arm_i = (p.radius[i] - 0.5 * overlap) * n;
+    const Vec3 arm_j = -(p.radius[j] - 0.5 * overlap) * n;
+    const Vec3 v_rel = (p.v[j] + cross(p.omega[j], arm_j)) - (p.v[i] + cross(p.omega[i], arm_i));
+    const double vn = dot(v_rel, n);
+    contact::Kinematics kin;
+    kin.overlap = overlap;
+    kin.overlap_rate = -vn;
+    kin.normal = n;
+    kin.v_tangential = v_rel - vn * n;
+    kin.r_eff = p.radius[i] * p.radius[j] / rsum;
+    kin.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    kin.dt = dt;
+    const contact::ContactModel& model = this->model(p.material[i], p.material[j]);
+    const auto [f, next] = contact::evaluate(model, c.state[k], kin);
+    c.state[k] = next;
+    c.touching[k] = 1;
+    ++touching;
+    const Vec3 fj = f.normal * n + f.tangential;
+    c.force_on_j[k] = fj;
+    c.normal_force[k] = f.normal;
+    c.torque_i[k] =
+        cross(arm_i, -fj) + contact::rolling_torque(model.rolling_friction, f.normal, p.radius[i],
+                                                    p.omega[i], p.inertia[i], dt);
+    c.torque_j[k] =
+        cross(arm_j, fj) + contact::rolling_torque(model.rolling_friction, f.normal, p.radius[j],
+                                                   p.omega[j], p.inertia[j], dt);
+  }
+  touching_pairs_ = touching;
+}
+
+void World::compute_wall_forces() {
+  auto& p = particles;
+  const std::size_t n = p.size();
+  const double dt = settings_.dt;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    WallContacts& wc = wall_contacts_[w];
+    const Vec3 v_wall{0.0, 0.0, wall.vz};
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
+      if (!g.touching) {
+        wc.touching[i] = 0;
+        wc.state[i] = {};
+        wc.force_on_wall[i] = {};
+        wc.normal_force[i] = 0.0;
+        continue;
+      }
+      // The particle is body i, the wall body j (R = infinity, m = infinity).
+      const Vec3 arm_i = (p.radius[i] - 0.5 * g.overlap) * g.normal;
+      const Vec3 v_rel = v_wall - (p.v[i] + cross(p.omega[i], arm_i));
+      const double vn = dot(v_rel, g.normal);
+      contact::Kinematics kin;
+      kin.overlap = g.overlap;
+      kin.overlap_rate = -vn;
+      kin.normal = g.normal;
+      kin.v_tangential = v_rel - vn * g.normal;
+      kin.r_eff = p.radius[i];
+      kin.m_eff = p.mass[i];
+      kin.dt = dt;
+      const contact::ContactModel& model = this->model(p.material[i], wall.material);
+      const auto [f, next] = contact::evaluate(model, wc.state[i], kin);
+      wc.state[i] = next;
+      wc.touching[i] = 1;
+      const Vec3 f_wall = f.normal * g.normal + f.tangential;
+      wc.force_on_wall[i] = f_wall;
+      wc.normal_force[i] = f.normal;
+      p.force[i] -= f_wall;
+      p.torque[i] += cross(arm_i, -f_wall) + contact::rolling_torque(model.rolling_friction,
+                                                                     f.normal, p.radius[i],
+                                                                     p.omega[i], p.inertia[i], dt);
+    }
+  }
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const WallContacts& wc = wall_contacts_[w];
+    walls[w].force = deterministic_sum<Vec3>(n, [&](std::size_t i) { return wc.force_on_wall[i]; });
+    walls[w].normal_force_sum =
+        deterministic_sum<double>(n, [&](std::size_t i) { return wc.normal_force[i]; });
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i) count += wc.touching[i];
+    walls[w].contacts = count;
+  }
+}
+
+void World::gather_forces() {
+  auto& p = particles;
+  const auto& c = contacts_;
+  const std::size_t n = p.size();
+  const Vec3 g = settings_.gravity;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = p.mass[i] * g;
+    Vec3 t{};
+    for (std::uint32_t q = c.offset[i]; q < c.offset[i + 1]; ++q) {
+      const std::uint32_t k = c.pair_of[q];
+      if (c.pairs[k].i == i) {
+        f -= c.force_on_j[k];
+        t += c.torque_i[k];
+      } else {
+        f += c.force_on_j[k];
+        t += c.torque_j[k];
+      }
+    }
+    p.force[i] = f;
+    p.torque[i] = t;
+  }
+}
+
+void World::compute_forces() {
+  if (needs_rebuild()) rebuild_neighbours();
+  compute_pair_forces();
+  gather_forces();       // sets force = gravity + pair forces
+  compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
+  forces_valid_ = true;
+}
+
+void World::step() {
+  if (!forces_valid_) compute_forces();
+  auto& p = particles;
+  const std::size_t n = p.size();
+  const double dt = settings_.dt;
+  const double half = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half / p.mass[i]) * p.force[i];
+    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+    p.x[i] += dt * p.v[i];
+  }
+  ++steps_;
+  time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
+  for (auto& w : walls) w.move_to(time_);
+  compute_forces();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half / p.mass[i]) * p.force[i];
+    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+  }
+}
+
+double World::kinetic_energy() const {
+  const auto& p = particles;
+  return deterministic_sum<double>(p.size(), [&](std::size_t i) {
+    return 0.5 * p.mass[i] * norm2(p.v[i]) + 0.5 * p.inertia[i] * norm2(p.omega[i]);
+  });
+}
+
+} // namespace tamp::engine

@@ -1,0 +1,87 @@
+#pragma once
+// The state of a simulation and its time step: particles, walls, contacts, laws.
+// The process stages drive the walls and read measurements; they never touch the force loop.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "contact/contact_model.hpp"
+#include "engine/contact_store.hpp"
+#include "engine/particle_store.hpp"
+#include "engine/wall.hpp"
+
+namespace tamp::engine {
+
+struct WallContacts {
+  std::vector<contact::LawState> state; // per particle
+  std::vector<std::uint8_t> touching;   // per particle
+  std::vector<Vec3> force_on_wall;      // per particle, of the last evaluation
+  std::vector<double> normal_force;     // per particle, of the last evaluation
+};
+
+struct EngineSettings {
+  double dt = 0.0;   // [s]
+  Vec3 gravity;      // [m/s^2]
+  double skin = 0.0; // Verlet skin [m]
+};
+
+class World {
+public:
+  World(EngineSettings settings, std::size_t n_materials, std::vector<contact::ContactModel> models,
+        std::vector<int> model_of_pair);
+
+  ParticleStore particles;
+  std::vector<Wall> walls;
+
+  void add_wall(Wall w);
+  void add_particle(std::int64_t id, const Vec3& x, double radius, double density,
+                    std::uint16_t material);
+
+  // One velocity-Verlet step (translation and rotation).
+  void step();
+  // Evaluates all forces for the current positions (and commits the contact history).
+  void compute_forces();
+  // Forces for the current state without advancing, if they are not already known (after
+  // particles were added); measurements of walls need them.
+  void ensure_forces() {
+    if (!forces_valid_) compute_forces();
+  }
+
+  double time() const noexcept { return time_; }
+  double dt() const noexcept { return settings_.dt; }
+  std::int64_t steps() const noexcept { return steps_; }
+  std::int64_t rebuilds() const noexcept { return rebuilds_; }
+  const EngineSettings& settings() const noexcept { return settings_; }
+  const ContactStore& contacts() const noexcept { return contacts_; }
+  const WallContacts& wall_contacts(std::size_t w) const { return wall_contacts_[w]; }
+  std::size_t touching_pairs() const noexcept { return touching_pairs_; }
+  const contact::ContactModel& model(std::uint16_t a, std::uint16_t b) const {
+    return models_[static_cast<std::size_t>(model_of_pair_[a * n_materials_ + b])];
+  }
+  std::size_t wall_index(const std::string& name) const;
+
+  double kinetic_energy() const;
+
+private:
+  void rebuild_neighbours();
+  bool needs_rebuild() const;
+  void compute_pair_forces();
+  void compute_wall_forces();
+  void gather_forces();
+
+  EngineSettings settings_;
+  std::size_t n_materials_;
+  std::vector<contact::ContactModel> models_;
+  std::vector<int> model_of_pair_; // n_materials^2, symmetric
+  ContactStore contacts_;
+  std::vector<WallContacts> wall_contacts_;
+  std::vector<Vec3> x_at_build_;
+  bool forces_valid_ = false;
+  bool rebuild_pending_ = true;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  std::int64_t rebuilds_ = 0;
+  std::size_t touching_pairs_ = 0;
+};
+
+} // namespace tamp::engine

@@ -1,0 +1,641 @@
+#include "io/case_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "io/packing_file.hpp"
+#include "io/table_reader.hpp"
+
+namespace tamp::io {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Overlap (relative to R*) at which a law's stiffness is taken for the critical time step: a
+// strongly compacted contact. Hertz stiffness grows with sqrt(overlap).
+constexpr double kReferenceOverlap = 0.1;
+
+const std::vector<std::string> kStageNames = {"fill", "settle", "press", "hold", "release"};
+const std::vector<std::string> kLawNames = {"hertz_mindlin"};
+
+std::string list(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + ("'" + s + "'");
+  return out;
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& options) {
+  std::string best;
+  std::size_t best_d = 1000;
+  for (const auto& o : options) {
+    const std::size_t d = edit_distance(word, o);
+    if (d < best_d) best_d = d, best = o;
+  }
+  if (best_d <= std::max<std::size_t>(2, word.size() / 3))
+    return fmt::format("; did you mean '{}'?", best);
+  return fmt::format(" (expected one of {})", list(options));
+}
+
+class CaseParser {
+public:
+  CaseParser(const toml::table& root, std::string file, std::string base_dir)
+      : root_(root), file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+
+  Model parse() {
+    model_.source = file_;
+    TableReader top(root_, "", file_, diag_);
+    const toml::table* sim = top.table("simulation", Need::optional);
+    const toml::table* mats = top.table("materials", Need::required);
+    const toml::array* contacts = top.array("contacts", Need::required);
+    const toml::table* powder = top.table("powder", Need::required);
+    const toml::table* die = top.table("die", Need::required);
+    const toml::array* process = top.array("process", Need::required);
+    const toml::table* output = top.table("output", Need::optional);
+    top.finish();
+
+    if (mats) parse_materials(*mats);
+    if (powder) parse_powder(*powder);
+    if (die) parse_die(*die);
+    if (contacts) parse_contacts(*contacts, top.line_of("contacts"));
+    if (process) parse_process(*process, top.line_of("process"));
+    parse_output(output);
+    parse_simulation(sim); // last: the time-step check needs the powder and the laws
+    if (!diag_.ok()) throw InputError(diag_);
+    return std::move(model_);
+  }
+
+private:
+  std::string resolve_path(const std::string& p) const {
+    const std::filesystem::path path(p);
+    if (path.is_absolute() || base_dir_.empty()) return p;
+    return (std::filesystem::path(base_dir_) / path).string();
+  }
+
+  std::optional<std::uint16_t> material_index(TableReader& r, const std::string& key,
+                                              const std::string& name) {
+    for (std::size_t m = 0; m < model_.materials.size(); ++m)
+      if (model_.materials[m].name == name) return static_cast<std::uint16_t>(m);
+    std::vector<std::string> names;
+    for (const auto& m : model_.materials) names.push_back(m.name);
+    r.error(key, fmt::format("no material named '{}'{}", name,
+                             names.empty() ? std::string(" (no [materials] defined)")
+                                           : suggestion(name, names)));
+    return std::nullopt;
+  }
+
+  void parse_materials(const toml::table& mats) {
+    for (auto&& [k, v] : mats) {
+      const std::string name(k.str());
+      const auto* t = v.as_table();
+      if (!t) {
+        diag_.error(file_, static_cast<int>(v.source().begin.line), "materials." + name,
+                    "expected a table of material properties ([materials." + name + "])");
+        continue;
+      }
+      TableReader r(*t, "materials." + name, file_, diag_);
+      Material m;
+      m.name = name;
+      m.elastic.density =
+          r.quantity("density", Dimension::density, Need::required, Bounds::positive()).value_or(0);
+      m.elastic.youngs_modulus =
+          r.quantity("youngs_modulus", Dimension::pressure, Need::required, Bounds::positive())
+              .value_or(0);
+      m.elastic.poisson_ratio = r.quantity("poisson_ratio", Dimension::dimensionless,
+                                           Need::required, Bounds{-1.0, 0.5, true, true})
+                                    .value_or(0);
+      r.finish();
+      model_.materials.push_back(m);
+    }
+    if (model_.materials.empty())
+      diag_.error(file_, 0, "materials", "at least one material is needed");
+  }
+
+  void parse_powder(const toml::table& t) {
+    TableReader r(t, "powder", file_, diag_);
+    Powder& p = model_.powder;
+    if (const auto name = r.string("material", Need::required))
+      p.material = material_index(r, "material", *name).value_or(0);
+    const auto file = r.string("packing_file", Need::optional);
+    const Need need = file ? Need::optional : Need::required;
+    p.diameter = r.quantity("diameter", Dimension::length, need, Bounds::positive()).value_or(0);
+    const auto count = r.integer("count", Need::optional, Bounds{1.0, 1e8, false, false});
+    const auto mass = r.quantity("mass", Dimension::mass, Need::optional, Bounds::positive());
+    if (file) {
+      p.packing_file = resolve_path(*file);
+      if (!std::filesystem::exists(p.packing_file))
+        r.error("packing_file", fmt::format("file '{}' does not exist", p.packing_file));
+      else
+        p.packing = read_packing(p.packing_file, diag_);
+      const double rho =
+          model_.materials.empty() ? 0.0 : model_.materials[p.material].elastic.density;
+      for (const auto& q : p.packing)
+        if (rho > 0 && std::abs(q.density - rho) > 1e-9 * rho) {
+          r.error("packing_file",
+                  fmt::format("particle {} has density {:g} kg/m^3 but material '{}' has "
+                              "{:g} kg/m^3",
+                              q.id, q.density, model_.materials[p.material].name, rho));
+          break;
+        }
+      if (count || mass)
+        r.error("packing_file", "give either a packing file or count/mass, not both");
+    } else if (count && mass) {
+      r.error("count", "give either 'count' or 'mass' of the powder, not both");
+    } else if (!count && !mass && !r.has("count") && !r.has("mass")) {
+      diag_.error(file_, r.line(), "powder.count",
+                  "required key is missing: give the number of particles 'count' or the total "
+                  "'mass' in kg");
+    }
+    p.count = count;
+    p.mass = mass;
+    r.finish();
+  }
+
+  void parse_die(const toml::table& t) {
+    TableReader r(t, "die", file_, diag_);
+    Die& d = model_.die;
+    d.radius =
+        r.quantity("radius", Dimension::length, Need::required, Bounds::positive()).value_or(0);
+    d.height =
+        r.quantity("height", Dimension::length, Need::required, Bounds::positive()).value_or(0);
+    if (const auto m = r.string("material", Need::required))
+      d.wall_material = material_index(r, "material", *m).value_or(0);
+    d.punch_material = d.wall_material;
+    if (const auto m = r.string("punch_material", Need::optional))
+      d.punch_material = material_index(r, "punch_material", *m).value_or(0);
+    d.upper_punch_z =
+        r.quantity("upper_punch_start", Dimension::length, Need::optional, Bounds::positive());
+    if (d.upper_punch_z && d.height > 0 && *d.upper_punch_z > d.height)
+      r.error(
+          "upper_punch_start",
+          fmt::format("the upper punch must start inside the die (<= height {:g} m)", d.height));
+    if (model_.powder.diameter > 0 && d.radius > 0 && model_.powder.diameter >= 2 * d.radius)
+      r.error("radius",
+              fmt::format("the die (radius {:g} m) is narrower than one particle (diameter {:g} m)",
+                          d.radius, model_.powder.diameter));
+    r.finish();
+  }
+
+  void parse_contacts(const toml::array& arr, int array_line) {
+    const std::size_t nm = model_.materials.size();
+    model_.model_of_pair.assign(nm * nm, -1);
+    std::size_t index = 0;
+    for (const auto& node : arr) {
+      const std::string path = fmt::format("contacts[{}]", index++);
+      const auto* t = node.as_table();
+      if (!t) {
+        diag_.error(file_, static_cast<int>(node.source().begin.line), path,
+                    "expected a [[contacts]] table");
+        continue;
+      }
+      TableReader r(*t, path, file_, diag_);
+      ContactPair cp;
+      cp.line = r.line();
+      bool pair_ok = false;
+      if (const toml::array* pair = r.array("pair", Need::required)) {
+        if (pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string()) {
+          r.error("pair", "expected two material names, e.g. pair = [\"powder\", \"steel\"]");
+        } else {
+          const auto a = material_index(r, "pair", *(*pair)[0].value<std::string>());
+          const auto b = material_index(r, "pair", *(*pair)[1].value<std::string>());
+          if (a && b) cp.a = *a, cp.b = *b, pair_ok = true;
+        }
+      }
+      if (const auto law = r.string("normal", Need::required)) {
+        cp.normal = *law;
+        if (std::find(kLawNames.begin(), kLawNames.end(), *law) == kLawNames.end())
+          r.error("normal",
+                  fmt::format("unknown contact law '{}'{}", *law, suggestion(*law, kLawNames)));
+      }
+      if (const auto tan = r.string("tangential", Need::optional); tan && *tan != "mindlin")
+        r.error("tangential",
+                fmt::format("unknown tangential law '{}' (expected 'mindlin')", *tan));
+      cp.restitution = r.quantity("restitution", Dimension::dimensionless, Need::required,
+                                  Bounds{0.0, 1.0, true, false})
+                           .value_or(0.5);
+      cp.friction =
+          r.quantity("friction", Dimension::dimensionless, Need::required, Bounds::non_negative())
+              .value_or(0);
+      cp.rolling_friction = r.quantity("rolling_friction", Dimension::dimensionless, Need::required,
+                                       Bounds::non_negative())
+                                .value_or(0);
+      cp.clip_tensile = r.boolean("clip_tensile", Need::optional).value_or(false);
+      if (const auto lim = r.string("coulomb_limit", Need::optional)) {
+        if (*lim == "total")
+          cp.coulomb_limit = contact::CoulombLimit::total;
+        else if (*lim == "spring")
+          cp.coulomb_limit = contact::CoulombLimit::spring;
+        else
+          r.error("coulomb_limit", fmt::format("expected 'total' or 'spring', got '{}'", *lim));
+      }
+      r.finish();
+      if (!pair_ok) continue;
+      if (model_.model_of_pair[cp.a * nm + cp.b] >= 0) {
+        r.error("pair", fmt::format("the pair ({}, {}) is defined twice",
+                                    model_.materials[cp.a].name, model_.materials[cp.b].name));
+        continue;
+      }
+      const auto& ma = model_.materials[cp.a].elastic;
+      const auto& mb = model_.materials[cp.b].elastic;
+      contact::HertzMindlin::Params hm;
+      hm.e_eff = contact::effective_youngs_modulus(ma, mb);
+      hm.g_eff = contact::effective_shear_modulus(ma, mb);
+      hm.beta = contact::damping_beta(cp.restitution);
+      hm.friction = cp.friction;
+      hm.clip_tensile = cp.clip_tensile;
+      hm.coulomb_limit = cp.coulomb_limit;
+      const int idx = static_cast<int>(model_.models.size());
+      model_.models.push_back({hm, cp.rolling_friction});
+      model_.model_of_pair[cp.a * nm + cp.b] = idx;
+      model_.model_of_pair[cp.b * nm + cp.a] = idx;
+      model_.pairs.push_back(cp);
+    }
+    // Every pair that can meet needs a law: no silent default for physics.
+    if (nm == 0 || !diag_.ok()) return;
+    const std::uint16_t pm = model_.powder.material;
+    for (const std::uint16_t other : {pm, model_.die.wall_material, model_.die.punch_material}) {
+      if (model_.model_of_pair[pm * nm + other] < 0)
+        diag_.error(file_, array_line, "contacts",
+                    fmt::format("no [[contacts]] entry for the pair (\"{}\", \"{}\"): add one with "
+                                "pair = [\"{}\", \"{}\"] and its law",
+                                model_.materials[pm].name, model_.materials[other].name,
+                                model_.materials[pm].name, model_.materials[other].name));
+    }
+  }
+
+  void parse_process(const toml::array& arr, int array_line) {
+    std::size_t index = 0;
+    for (const auto& node : arr) {
+      const std::string path = fmt::format("process[{}]", index++);
+      const auto* t = node.as_table();
+      if (!t) {
+        diag_.error(file_, static_cast<int>(node.source().begin.line), path,
+                    "expected a [[process]] table");
+        continue;
+      }
+      TableReader r(*t, path, file_, diag_);
+      const auto name = r.string("stage", Need::required);
+      if (!name) continue;
+      Stage st;
+      st.name = *name;
+      st.line = r.line();
+      const double d = model_.powder.diameter;
+      if (*name == "fill") {
+        FillStage f;
+        f.packing_fraction = r.quantity("packing_fraction", Dimension::dimensionless,
+                                        Need::optional, Bounds{0.0, 0.55, true, false})
+                                 .value_or(f.packing_fraction);
+        st.spec = f;
+      } else if (*name == "settle") {
+        SettleStage s;
+        if (const toml::table* until = r.table("until", Need::optional)) {
+          TableReader u(*until, path + ".until", file_, diag_);
+          s.kinetic_to_potential = u.quantity("kinetic_to_potential", Dimension::dimensionless,
+                                              Need::required, Bounds::positive())
+                                       .value_or(s.kinetic_to_potential);
+          u.finish();
+        }
+        s.max_duration =
+            r.quantity("max_duration", Dimension::time, Need::optional, Bounds::positive())
+                .value_or(s.max_duration);
+        s.check_interval =
+            r.quantity("check_interval", Dimension::time, Need::optional, Bounds::positive())
+                .value_or(s.check_interval);
+        st.spec = s;
+      } else if (*name == "press") {
+        PressStage p;
+        p.punch = r.string("punch", Need::optional).value_or("upper");
+        if (p.punch != "upper")
+          r.error("punch",
+                  fmt::format("only the 'upper' punch can press so far, got '{}'", p.punch));
+        p.velocity =
+            r.quantity("velocity", Dimension::velocity, Need::optional, Bounds::positive());
+        if (const auto prof = r.string("profile", Need::optional)) {
+          p.profile = resolve_path(*prof);
+          p.profile_table = Table1D::read_csv(p.profile, diag_);
+        }
+        if (p.velocity && !p.profile.empty())
+          r.error("profile", "give either 'velocity' or 'profile', not both");
+        if (!p.velocity && p.profile.empty() && !r.has("velocity") && !r.has("profile"))
+          diag_.error(file_, r.line(), path + ".velocity",
+                      "required key is missing: the press needs a punch 'velocity' in m/s or a "
+                      "'profile' CSV (time s, displacement m)");
+        p.target_position =
+            r.quantity("target_position", Dimension::length, Need::optional, Bounds::any());
+        p.target_force =
+            r.quantity("target_force", Dimension::force, Need::optional, Bounds::positive());
+        p.target_pressure =
+            r.quantity("target_pressure", Dimension::pressure, Need::optional, Bounds::positive());
+        if (p.velocity && !p.target_position && !p.target_force && !p.target_pressure &&
+            !r.has("target_position") && !r.has("target_force") && !r.has("target_pressure"))
+          diag_.error(file_, r.line(), path + ".target_pressure",
+                      "a press at constant velocity needs a target: 'target_position' (m), "
+                      "'target_force' (N) or 'target_pressure' (Pa)");
+        p.start_gap =
+            r.quantity("start_gap", Dimension::length, Need::optional, Bounds::non_negative())
+                .value_or(0.1 * d);
+        p.max_duration =
+            r.quantity("max_duration", Dimension::time, Need::optional, Bounds::positive())
+                .value_or(p.max_duration);
+        if (!p.profile_table.empty() && !r.has("max_duration"))
+          p.max_duration = p.profile_table.x_back();
+        st.spec = std::move(p);
+      } else if (*name == "hold") {
+        HoldStage h;
+        h.duration =
+            r.quantity("duration", Dimension::time, Need::required, Bounds::positive()).value_or(0);
+        st.spec = h;
+      } else if (*name == "release") {
+        ReleaseStage rel;
+        rel.velocity =
+            r.quantity("velocity", Dimension::velocity, Need::required, Bounds::positive())
+                .value_or(0);
+        rel.unloaded_time =
+            r.quantity("unloaded_time", Dimension::time, Need::optional, Bounds::positive())
+                .value_or(rel.unloaded_time);
+        rel.max_duration =
+            r.quantity("max_duration", Dimension::time, Need::optional, Bounds::positive())
+                .value_or(rel.max_duration);
+        st.spec = rel;
+      } else {
+        // The other keys of an unknown stage cannot be checked: report the stage name only.
+        r.error("stage",
+                fmt::format("unknown stage '{}'{}", *name, suggestion(*name, kStageNames)));
+        continue;
+      }
+      r.finish();
+      model_.stages.push_back(std::move(st));
+    }
+    if (model_.stages.empty() && diag_.ok())
+      diag_.error(file_, array_line, "process", "the process needs at least one stage");
+    const bool from_file = !model_.powder.packing_file.empty();
+    for (std::size_t s = 0; s < model_.stages.size(); ++s) {
+      const Stage& st = model_.stages[s];
+      const std::string key = fmt::format("process[{}].stage", s);
+      if (st.name == "fill" && (s != 0 || from_file))
+        diag_.error(file_, st.line, key,
+                    from_file ? "the powder comes from 'packing_file': remove the fill stage"
+                              : "'fill' must be the first stage");
+    }
+    if (!from_file && !model_.stages.empty() && model_.stages.front().name != "fill")
+      diag_.error(file_, model_.stages.front().line, "process[0].stage",
+                  "the first stage must be 'fill' (or give powder.packing_file)");
+    check_fill_fits();
+  }
+
+  void check_fill_fits() {
+    const Die& d = model_.die;
+    if (model_.stages.empty() || model_.stages.front().name != "fill" || d.radius <= 0 ||
+        model_.powder.diameter <= 0 || !diag_.ok())
+      return;
+    const auto& f = std::get<FillStage>(model_.stages.front().spec);
+    const double r = 0.5 * model_.powder.diameter;
+    const double solid =
+        static_cast<double>(particle_count(model_)) * (4.0 / 3.0) * kPi * r * r * r;
+    const double inner = d.radius - r;
+    const double height = solid / (f.packing_fraction * kPi * inner * inner) + 2 * r;
+    const double top = d.upper_punch_z.value_or(d.height);
+    if (height > top)
+      diag_.error(file_, model_.stages.front().line, "die.height",
+                  fmt::format("the fill needs a die {:.4g} m high at packing_fraction {:g} (the "
+                              "upper punch starts at {:.4g} m): make the die higher, the powder "
+                              "smaller or packing_fraction larger",
+                              height, f.packing_fraction, top));
+  }
+
+  void parse_output(const toml::table* t) {
+    Output& o = model_.output;
+    const std::string stem = std::filesystem::path(file_).stem().string();
+    o.dir = "out/" + stem;
+    o.every = 1e-4;
+    if (t) {
+      TableReader r(*t, "output", file_, diag_);
+      o.dir = r.string("dir", Need::optional).value_or(o.dir);
+      o.every = r.quantity("every", Dimension::time, Need::optional, Bounds::positive())
+                    .value_or(o.every);
+      o.snapshot_every =
+          r.quantity("snapshot_every", Dimension::time, Need::optional, Bounds::non_negative())
+              .value_or(0.0);
+      r.finish();
+    }
+  }
+
+  void parse_simulation(const toml::table* t) {
+    Simulation& s = model_.simulation;
+    std::optional<double> dt;
+    int dt_line = 0;
+    if (t) {
+      TableReader r(*t, "simulation", file_, diag_);
+      s.seed = static_cast<std::uint64_t>(
+          r.integer("seed", Need::optional, Bounds::non_negative()).value_or(1));
+      if (r.has("time_step")) {
+        dt_line = r.line_of("time_step");
+        const toml::node* n = t->get("time_step");
+        if (n->is_string() && n->value<std::string>() == "auto") {
+          r.allow("time_step");
+        } else {
+          dt = r.quantity("time_step", Dimension::time, Need::optional, Bounds::positive());
+          if (!dt) s.dt_auto = false; // the error is reported; keep going
+        }
+      }
+      s.rayleigh_fraction = r.quantity("rayleigh_fraction", Dimension::dimensionless,
+                                       Need::optional, Bounds{0.0, 1.0, true, false})
+                                .value_or(s.rayleigh_fraction);
+      s.threads =
+          static_cast<int>(r.integer("threads", Need::optional, Bounds{0, 1024}).value_or(0));
+      if (const toml::array* g = r.array("gravity", Need::optional)) {
+        if (g->size() != 3) {
+          r.error("gravity", "expected three accelerations [gx, gy, gz] in m/s^2");
+        } else {
+          double c[3];
+          bool ok = true;
+          for (std::size_t k = 0; k < 3; ++k) {
+            std::string err;
+            const auto v = node_quantity((*g)[k], Dimension::acceleration, err);
+            if (!v)
+              r.error("gravity", err), ok = false;
+            else
+              c[k] = *v;
+          }
+          if (ok) s.gravity = {c[0], c[1], c[2]};
+        }
+      }
+      s.skin =
+          r.quantity("skin", Dimension::length, Need::optional, Bounds::positive()).value_or(0.0);
+      r.finish();
+    }
+    if (!diag_.ok()) return;
+    const double r = 0.5 * powder_diameter();
+    if (s.skin == 0.0) s.skin = 0.2 * r;
+    // The time step: a fraction of the Rayleigh time, and below every law's critical step at a
+    // strongly compacted overlap.
+    const Material& pm = model_.materials[model_.powder.material];
+    const double t_r = contact::rayleigh_time(r, pm.elastic);
+    const double m = pm.elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+    const std::size_t nm = model_.materials.size();
+    const std::uint16_t pmat = model_.powder.material;
+    auto law = [&](std::uint16_t other) -> const contact::ContactModel& {
+      return model_.models[static_cast<std::size_t>(model_.model_of_pair[pmat * nm + other])];
+    };
+    double dt_crit = law(pmat).critical_dt(0.5 * m, 0.5 * r, kReferenceOverlap * 0.5 * r);
+    for (const std::uint16_t wall : {model_.die.wall_material, model_.die.punch_material})
+      dt_crit = std::min(dt_crit, law(wall).critical_dt(m, r, kReferenceOverlap * r));
+    if (dt) {
+      s.dt = *dt;
+      s.dt_auto = false;
+      if (s.dt > t_r || s.dt > 0.5 * dt_crit)
+        diag_.error(
+            file_, dt_line, "simulation.time_step",
+            fmt::format("time step {:g} s is above the stability limit {:g} s (Rayleigh time "
+                        "{:g} s; half the critical step 2 sqrt(m*/k) {:g} s at overlap {:g} R*)",
+                        s.dt, std::min(t_r, 0.5 * dt_crit), t_r, 0.5 * dt_crit, kReferenceOverlap));
+    } else {
+      s.dt = std::min(s.rayleigh_fraction * t_r, 0.2 * dt_crit);
+    }
+  }
+
+  // The smallest particle sets the time step and the skin.
+  double powder_diameter() const {
+    const Powder& p = model_.powder;
+    if (p.packing.empty()) return p.diameter;
+    double d = p.packing.front().diameter;
+    for (const auto& q : p.packing) d = std::min(d, q.diameter);
+    return d;
+  }
+
+  const toml::table& root_;
+  std::string file_, base_dir_;
+  Diagnostics diag_;
+  Model model_;
+};
+
+} // namespace
+
+Model parse_case(std::string_view text, const std::string& name, const std::string& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    Diagnostics d;
+    d.error(name, static_cast<int>(e.source().begin.line), "",
+            fmt::format("TOML syntax error: {}", e.description()));
+    throw InputError(d);
+  }
+  return CaseParser(root, name, base_dir).parse();
+}
+
+Model load_case(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    Diagnostics d;
+    d.error(path, 0, "", "cannot open the case file (does it exist?)");
+    throw InputError(d);
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    Diagnostics d;
+    d.error(path, 0, "", "the case file is empty");
+    throw InputError(d);
+  }
+  return parse_case(text, path, std::filesystem::path(path).parent_path().string());
+}
+
+double particle_mass(const Model& model) {
+  const double r = 0.5 * model.powder.diameter;
+  return model.materials[model.powder.material].elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+}
+
+std::int64_t particle_count(const Model& model) {
+  if (!model.powder.packing.empty()) return static_cast<std::int64_t>(model.powder.packing.size());
+  if (model.powder.count) return *model.powder.count;
+  if (model.powder.mass)
+    return std::max<std::int64_t>(1, std::llround(*model.powder.mass / particle_mass(model)));
+  return 0;
+}
+
+std::string describe(const Model& m) {
+  std::string o;
+  o += fmt::format("# resolved case: {} (SI units, defaults filled in)\n", m.source);
+  const auto& s = m.simulation;
+  o +=
+      fmt::format("[simulation]\nseed = {}\ntime_step = {:.6g}  # {}\nthreads = {}\n", s.seed, s.dt,
+                  s.dt_auto ? fmt::format("auto: min({} x Rayleigh time, 0.2 x critical step)",
+                                          s.rayleigh_fraction)
+                            : "given",
+                  s.threads == 0 ? std::string("0  # all available") : std::to_string(s.threads));
+  o += fmt::format("gravity = [{:g}, {:g}, {:g}]\nskin = {:.6g}\n\n", s.gravity.x, s.gravity.y,
+                   s.gravity.z, s.skin);
+  for (const auto& mat : m.materials)
+    o += fmt::format(
+        "[materials.{}]\ndensity = {:g}\nyoungs_modulus = {:g}\npoisson_ratio = {:g}\n\n", mat.name,
+        mat.elastic.density, mat.elastic.youngs_modulus, mat.elastic.poisson_ratio);
+  for (std::size_t k = 0; k < m.pairs.size(); ++k) {
+    const auto& cp = m.pairs[k];
+    const auto& hm = std::get<contact::HertzMindlin::Params>(m.models[k].law);
+    o += fmt::format(
+        "[[contacts]]\npair = [\"{}\", \"{}\"]\nnormal = \"{}\"\ntangential = \"mindlin\"\n"
+        "restitution = {:g}\nfriction = {:g}\nrolling_friction = {:g}\nclip_tensile = {}\n"
+        "coulomb_limit = \"{}\"\n# derived: E* = {:.6g} Pa, G* = {:.6g} Pa, |beta| = {:.6g}\n\n",
+        m.materials[cp.a].name, m.materials[cp.b].name, cp.normal, cp.restitution, cp.friction,
+        cp.rolling_friction, cp.clip_tensile,
+        cp.coulomb_limit == contact::CoulombLimit::total ? "total" : "spring", hm.e_eff, hm.g_eff,
+        hm.beta);
+  }
+  const auto& p = m.powder;
+  o += fmt::format("[powder]\nmaterial = \"{}\"\n", m.materials[p.material].name);
+  if (!p.packing_file.empty())
+    o += fmt::format("packing_file = \"{}\"\n\n", p.packing_file);
+  else
+    o += fmt::format("diameter = {:g}\ncount = {}  # particle mass {:.6g} kg, total {:.6g} kg\n\n",
+                     p.diameter, particle_count(m), particle_mass(m),
+                     particle_mass(m) * static_cast<double>(particle_count(m)));
+  const auto& d = m.die;
+  o += fmt::format("[die]\nradius = {:g}\nheight = {:g}\nmaterial = \"{}\"\npunch_material = "
+                   "\"{}\"\nupper_punch_start = {:g}\n\n",
+                   d.radius, d.height, m.materials[d.wall_material].name,
+                   m.materials[d.punch_material].name, d.upper_punch_z.value_or(d.height));
+  for (const auto& st : m.stages) {
+    o += fmt::format("[[process]]\nstage = \"{}\"\n", st.name);
+    std::visit(
+        [&](const auto& spec) {
+          using T = std::decay_t<decltype(spec)>;
+          if constexpr (std::is_same_v<T, FillStage>)
+            o += fmt::format("packing_fraction = {:g}\n", spec.packing_fraction);
+          if constexpr (std::is_same_v<T, SettleStage>)
+            o += fmt::format("until = {{ kinetic_to_potential = {:g} }}\nmax_duration = "
+                             "{:g}\ncheck_interval = {:g}\n",
+                             spec.kinetic_to_potential, spec.max_duration, spec.check_interval);
+          if constexpr (std::is_same_v<T, PressStage>) {
+            o += fmt::format("punch = \"{}\"\n", spec.punch);
+            if (spec.velocity) o += fmt::format("velocity = {:g}\n", *spec.velocity);
+            if (!spec.profile.empty())
+              o += fmt::format("profile = \"{}\"  # {} points\n", spec.profile,
+                               spec.profile_table.x().size());
+            if (spec.target_position)
+              o += fmt::format("target_position = {:g}\n", *spec.target_position);
+            if (spec.target_force) o += fmt::format("target_force = {:g}\n", *spec.target_force);
+            if (spec.target_pressure)
+              o += fmt::format("target_pressure = {:g}\n", *spec.target_pressure);
+            o += fmt::format("start_gap = {:g}\nmax_duration = {:g}\n", spec.start_gap,
+                             spec.max_duration);
+          }
+          if constexpr (std::is_same_v<T, HoldStage>)
+            o += fmt::format("duration = {:g}\n", spec.duration);
+          if constexpr (std::is_same_v<T, ReleaseStage>)
+            o += fmt::format("velocity = {:g}\nunloaded_time = {:g}\nmax_duration = {:g}\n",
+                             spec.velocity, spec.unloaded_time, spec.max_duration);
+        },
+        st.spec);
+    o += "\n";
+  }
+  o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n", m.output.dir,
+                   m.output.every, m.output.snapshot_every);
+  return o;
+}
+
+} // namespace tamp::io

@@ -1,0 +1,24 @@
+#pragma once
+// Case files (TOML, SI units): parsed, validated and resolved into an immutable Model in one pass.
+// Every problem is collected and reported at once (InputError), before any simulation starts.
+#include <string>
+#include <string_view>
+
+#include "io/model.hpp"
+
+namespace tamp::io {
+
+// Reads and validates a case file; throws InputError listing every problem.
+Model load_case(const std::string& path);
+// The same from text; `name` is used in messages, relative paths are taken from `base_dir`.
+Model parse_case(std::string_view text, const std::string& name, const std::string& base_dir);
+
+// The fully resolved case, defaults included, as `tamp check` prints it.
+std::string describe(const Model& model);
+
+// Mass of one sphere of the powder [kg].
+double particle_mass(const Model& model);
+// The number of particles the powder section asks for.
+std::int64_t particle_count(const Model& model);
+
+} // namespace tamp::io

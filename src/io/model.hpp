@@ -1,0 +1,120 @@
+#pragma once
+// The resolved, validated case: what io/case_file makes of a case.toml, in SI units with every
+// default filled in. Immutable once built; the engine and the stages read it, never the file.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "contact/contact_model.hpp"
+#include "contact/effective.hpp"
+#include "core/table1d.hpp"
+#include "core/vec3.hpp"
+
+namespace tamp::io {
+
+struct Material {
+  std::string name;
+  contact::ElasticMaterial elastic;
+};
+
+struct ContactPair {
+  std::uint16_t a = 0, b = 0; // material indices
+  std::string normal;         // law keyword
+  double restitution = 0.0, friction = 0.0, rolling_friction = 0.0;
+  bool clip_tensile = false;
+  contact::CoulombLimit coulomb_limit = contact::CoulombLimit::total;
+  int line = 0;
+};
+
+// One particle of an imported packing (the format of shared/peers/dump2pack.py).
+struct PackedParticle {
+  std::int64_t id = 0;
+  int type = 0;
+  double diameter = 0.0, density = 0.0;
+  Vec3 x;
+};
+
+struct Powder {
+  std::uint16_t material = 0;
+  double diameter = 0.0;             // [m]
+  std::optional<std::int64_t> count; // number of particles, or
+  std::optional<double> mass;        // total mass [kg]
+  std::string packing_file;          // initial particles from a file instead of a fill stage
+  std::vector<PackedParticle> packing;
+};
+
+struct Die {
+  double radius = 0.0; // [m]
+  double height = 0.0; // [m]
+  std::uint16_t wall_material = 0;
+  std::uint16_t punch_material = 0;
+  double lower_punch_z = 0.0;          // [m], also the floor of the die
+  std::optional<double> upper_punch_z; // initial position [m]; default: the die top
+};
+
+struct FillStage {
+  double packing_fraction = 0.3; // solid fraction of the insertion region [-]
+};
+struct SettleStage {
+  double kinetic_to_potential = 1e-5; // stop when E_kin / E_pot falls below this [-]
+  double max_duration = 1.0;          // [s]
+  double check_interval = 1e-3;       // [s]
+};
+struct PressStage {
+  std::string punch = "upper";
+  std::optional<double> velocity; // punch speed into the powder [m/s]
+  std::string profile;            // CSV: time since stage start [s], displacement into the die [m]
+  Table1D profile_table;
+  std::optional<double> target_position; // upper punch position [m]
+  std::optional<double> target_force;    // [N]
+  std::optional<double> target_pressure; // mean punch pressure [Pa]
+  double start_gap = 0.0;                // place the punch this far above the bed at start [m]
+  double max_duration = 1.0;             // [s]
+};
+struct HoldStage {
+  double duration = 0.0; // [s]
+};
+struct ReleaseStage {
+  double velocity = 0.0;       // withdrawal speed [m/s]
+  double unloaded_time = 1e-3; // stop once the punch has carried no force this long [s]
+  double max_duration = 1.0;   // [s]
+};
+
+struct Stage {
+  std::string name; // "fill", "settle", ...
+  std::variant<FillStage, SettleStage, PressStage, HoldStage, ReleaseStage> spec;
+  int line = 0;
+};
+
+struct Output {
+  std::string dir;
+  double every = 0.0;          // time-series interval [s]
+  double snapshot_every = 0.0; // particle snapshot interval [s]; 0: at the end of each stage only
+};
+
+struct Simulation {
+  std::uint64_t seed = 1;
+  double dt = 0.0; // resolved time step [s]
+  bool dt_auto = true;
+  double rayleigh_fraction = 0.2;
+  int threads = 0; // 0: all available
+  Vec3 gravity{0.0, 0.0, -9.81};
+  double skin = 0.0; // [m]
+};
+
+struct Model {
+  std::string source; // the case file
+  Simulation simulation;
+  std::vector<Material> materials;
+  std::vector<ContactPair> pairs;
+  std::vector<contact::ContactModel> models;
+  std::vector<int> model_of_pair; // materials^2
+  Powder powder;
+  Die die;
+  std::vector<Stage> stages;
+  Output output;
+};
+
+} // namespace tamp::io

@@ -1,0 +1,28 @@
+#include "io/timeseries_writer.hpp"
+
+#include <fmt/format.h>
+
+#include "core/diagnostics.hpp"
+
+namespace tamp::io {
+
+TimeseriesWriter::TimeseriesWriter(const std::string& path) : out_(path) {
+  if (!out_) throw RunError(fmt::format("cannot write '{}'", path));
+  out_ << "time_s,stage,upper_punch_z_m,upper_punch_force_N,lower_punch_z_m,lower_punch_force_N,"
+          "upper_punch_pressure_Pa,lower_punch_pressure_Pa,mean_punch_pressure_Pa,"
+          "die_wall_pressure_Pa,bed_height_m,relative_density,kinetic_energy_J,"
+          "particle_contacts,wall_contacts,coordination_number\n";
+  out_.flush();
+}
+
+void TimeseriesWriter::write(const analysis::Measurements& m, const std::string& stage) {
+  out_ << fmt::format("{:.9g},{},{:.12g},{:.9g},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.12g},"
+                      "{:.9g},{:.9g},{},{},{:.6g}\n",
+                      m.time, stage, m.upper_z, m.upper_force, m.lower_z, m.lower_force,
+                      m.upper_pressure, m.lower_pressure, m.mean_pressure, m.wall_pressure,
+                      m.bed_height, m.relative_density, m.kinetic_energy, m.contacts,
+                      m.wall_contacts, m.coordination);
+  out_.flush();
+}
+
+} // namespace tamp::io

@@ -1,0 +1,47 @@
+#pragma once
+// Runs a resolved case: builds the world (die, punches, laws), runs the stages in order, and
+// writes the outputs (time series, snapshots, summary).
+#include <string>
+#include <vector>
+
+#include "analysis/measurements.hpp"
+#include "engine/world.hpp"
+#include "io/model.hpp"
+
+namespace tamp::process {
+
+struct RunOptions {
+  std::string out_dir;  // empty: the case's [output] dir
+  bool force = false;   // overwrite an existing output directory
+  bool progress = true; // progress line on stderr
+  int threads = 0;      // 0: the case's setting
+};
+
+struct StageRecord {
+  std::string name, ended_by;
+  double start = 0.0, end = 0.0;
+  std::int64_t steps = 0;
+};
+
+struct RunSummary {
+  std::string out_dir;
+  std::size_t particles = 0;
+  double total_mass = 0.0;
+  std::int64_t steps = 0;
+  double wall_clock = 0.0;
+  double particle_steps_per_second = 0.0;
+  double peak_pressure = 0.0, peak_force = 0.0;
+  double max_relative_density = 0.0, final_relative_density = 0.0;
+  double min_bed_height = 0.0, final_bed_height = 0.0;
+  double axial_elastic_recovery = 0.0;
+  std::vector<StageRecord> stages;
+  std::vector<std::string> warnings;
+};
+
+// The die and punches as walls, and the laws, from the case. Particles come from the fill stage or
+// the case's packing file.
+engine::World build_world(const io::Model& model, analysis::DieWalls& die);
+
+RunSummary run_case(const io::Model& model, const RunOptions& options);
+
+} // namespace tamp::process

@@ -1,0 +1,37 @@
+#pragma once
+// A process stage drives the walls and decides when it is done; the engine steps in between.
+// Each stage has an explicit exit criterion and reports how far it is (for the progress bar).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis/measurements.hpp"
+#include "core/rng.hpp"
+#include "engine/world.hpp"
+#include "io/model.hpp"
+
+namespace tamp::process {
+
+struct StageContext {
+  engine::World& world;
+  const io::Model& model;
+  analysis::DieWalls die;
+  Rng& rng;
+  double stage_start = 0.0;           // simulated time at which the stage began [s]
+  std::vector<std::string>& warnings; // things the user must read in the summary
+};
+
+class Stage {
+public:
+  virtual ~Stage() = default;
+  virtual void begin(StageContext& ctx) = 0;
+  // Checked before every step; a stage that never steps (fill) is done right after begin().
+  virtual bool done(StageContext& ctx) = 0;
+  virtual double progress(const StageContext& ctx) const = 0;
+  // What ended the stage, for the summary ("target pressure reached", "max_duration").
+  virtual std::string ended_by() const = 0;
+};
+
+std::unique_ptr<Stage> make_stage(const io::Stage& spec);
+
+} // namespace tamp::process

@@ -1,0 +1,250 @@
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "core/diagnostics.hpp"
+#include "io/case_file.hpp"
+#include "powder/insertion.hpp"
+#include "process/stage.hpp"
+
+namespace tamp::process {
+
+namespace {
+
+double elapsed(const StageContext& c) {
+  return c.world.time() - c.stage_start;
+}
+
+engine::Wall& upper(StageContext& c) {
+  return c.world.walls[c.die.upper];
+}
+
+void hold_wall_here(engine::Wall& w, double t) {
+  w.set_motion(engine::WallMotion{}, t);
+}
+
+// fill: random sequential insertion into the die, from the lower punch up to the height at which
+// the powder occupies `packing_fraction` of the region. Instantaneous: no time steps.
+class Fill final : public Stage {
+public:
+  explicit Fill(const io::FillStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    const io::Model& m = c.model;
+    const std::int64_t n = io::particle_count(m);
+    const double d = m.powder.diameter, r = 0.5 * d;
+    const double inner = m.die.radius - r;
+    const double solid = static_cast<double>(n) * (4.0 / 3.0) * M_PI * r * r * r;
+    powder::CylinderRegion region;
+    region.radius = m.die.radius;
+    region.z_low = c.world.walls[c.die.lower].point.z;
+    region.z_high =
+        region.z_low + solid / (spec_.packing_fraction * M_PI * inner * inner) + 2.0 * r;
+    const std::vector<double> diameters(static_cast<std::size_t>(n), d);
+    const auto x = powder::insert_random_sequential(region, diameters, 0.02 * d, c.rng);
+    const double rho = m.materials[m.powder.material].elastic.density;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      c.world.add_particle(static_cast<std::int64_t>(k + 1), x[k], r, rho, m.powder.material);
+  }
+  bool done(StageContext&) override { return true; }
+  double progress(const StageContext&) const override { return 1.0; }
+  std::string ended_by() const override { return "all particles inserted"; }
+
+private:
+  io::FillStage spec_;
+};
+
+// settle: gravity only, until E_kin / E_pot stays below the threshold (checked every
+// check_interval, and only once the bed has started moving: a bed at rest at t = 0 is not settled).
+class Settle final : public Stage {
+public:
+  explicit Settle(const io::SettleStage& s) : spec_(s) {}
+  void begin(StageContext& c) override { next_check_ = c.world.time() + spec_.check_interval; }
+  bool done(StageContext& c) override {
+    if (elapsed(c) >= spec_.max_duration) {
+      ended_by_ = "max_duration";
+      c.warnings.push_back(
+          fmt::format("settle stage hit max_duration = {:g} s before E_kin/E_pot fell "
+                      "below {:g} (last ratio {:.3g})",
+                      spec_.max_duration, spec_.kinetic_to_potential, ratio_));
+      return true;
+    }
+    if (c.world.time() < next_check_) return false;
+    next_check_ += spec_.check_interval;
+    const double pe = analysis::potential_energy(c.world, c.world.walls[c.die.lower].point.z);
+    ratio_ = pe > 0 ? c.world.kinetic_energy() / pe : 0.0;
+    if (ratio_ > spec_.kinetic_to_potential) armed_ = true;
+    if (armed_ && ratio_ < spec_.kinetic_to_potential) {
+      ended_by_ = fmt::format("E_kin/E_pot = {:.3g} < {:g}", ratio_, spec_.kinetic_to_potential);
+      return true;
+    }
+    return false;
+  }
+  double progress(const StageContext& c) const override {
+    // Progress on a log scale from the peak ratio down to the threshold, or by time.
+    const double by_time = elapsed(c) / spec_.max_duration;
+    if (!armed_ || ratio_ <= 0) return by_time;
+    peak_ = std::max(peak_, ratio_);
+    const double span = std::log(peak_ / spec_.kinetic_to_potential);
+    const double by_ratio =
+        span > 0 ? 1.0 - std::log(ratio_ / spec_.kinetic_to_potential) / span : 0.0;
+    return std::max(by_time, by_ratio);
+  }
+  std::string ended_by() const override { return ended_by_; }
+
+private:
+  io::SettleStage spec_;
+  double next_check_ = 0.0, ratio_ = 0.0;
+  mutable double peak_ = 0.0;
+  bool armed_ = false;
+  std::string ended_by_;
+};
+
+// press: the upper punch moves down at a constant speed or along a displacement-time profile,
+// until a target position, force or mean pressure (or the end of the profile).
+class Press final : public Stage {
+public:
+  explicit Press(const io::PressStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    engine::Wall& punch = upper(c);
+    // Start the punch just above the bed instead of simulating its approach through empty space.
+    const double start = analysis::bed_top(c.world.particles) + spec_.start_gap;
+    if (punch.point.z > start) punch.point.z = start;
+    start_z_ = punch.point.z;
+    engine::WallMotion motion;
+    if (spec_.velocity) {
+      motion.kind = engine::WallMotion::Kind::velocity;
+      motion.velocity = -*spec_.velocity;
+    } else {
+      motion.kind = engine::WallMotion::Kind::table;
+      std::vector<double> down;
+      for (const double y : spec_.profile_table.y())
+        down.push_back(-y); // displacement into the die
+      motion.table = Table1D(spec_.profile_table.x(), std::move(down));
+    }
+    punch.set_motion(std::move(motion), c.world.time());
+    punch.move_to(c.world.time());
+  }
+  bool done(StageContext& c) override {
+    const engine::Wall& punch = upper(c);
+    const double force = punch.force.z;
+    const double pressure = force / c.die.punch_area();
+    last_force_ = force;
+    last_z_ = punch.point.z;
+    if (punch.point.z <= c.world.walls[c.die.lower].point.z)
+      throw RunError(
+          fmt::format("press: the upper punch reached the lower punch at t = {:.6g} s "
+                      "without reaching its target: the target is unreachable for this powder",
+                      c.world.time()));
+    if (spec_.target_position && punch.point.z <= *spec_.target_position)
+      return finish(c, "target position reached");
+    if (spec_.target_force && force >= *spec_.target_force)
+      return finish(c, "target force reached");
+    if (spec_.target_pressure && pressure >= *spec_.target_pressure)
+      return finish(c, "target pressure reached");
+    if (elapsed(c) >= spec_.max_duration) {
+      const bool has_target = spec_.target_position || spec_.target_force || spec_.target_pressure;
+      if (has_target)
+        c.warnings.push_back(fmt::format("press stage hit max_duration = {:g} s before its target "
+                                         "(punch force {:.4g} N)",
+                                         spec_.max_duration, force));
+      return finish(c, has_target ? "max_duration" : "end of profile");
+    }
+    return false;
+  }
+  double progress(const StageContext& c) const override {
+    double p = elapsed(c) / spec_.max_duration;
+    if (spec_.target_force) p = std::max(p, last_force_ / *spec_.target_force);
+    if (spec_.target_pressure)
+      p = std::max(p, last_force_ / c.die.punch_area() / *spec_.target_pressure);
+    if (spec_.target_position && start_z_ > *spec_.target_position)
+      p = std::max(p, (start_z_ - last_z_) / (start_z_ - *spec_.target_position));
+    return p;
+  }
+  std::string ended_by() const override { return ended_by_; }
+
+private:
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    hold_wall_here(upper(c), c.world.time());
+    return true;
+  }
+  io::PressStage spec_;
+  double start_z_ = 0.0, last_force_ = 0.0, last_z_ = 0.0;
+  std::string ended_by_;
+};
+
+// hold: the punch stays where it is for a duration.
+class Hold final : public Stage {
+public:
+  explicit Hold(const io::HoldStage& s) : spec_(s) {}
+  void begin(StageContext& c) override { hold_wall_here(upper(c), c.world.time()); }
+  bool done(StageContext& c) override { return elapsed(c) >= spec_.duration; }
+  double progress(const StageContext& c) const override { return elapsed(c) / spec_.duration; }
+  std::string ended_by() const override { return "duration"; }
+
+private:
+  io::HoldStage spec_;
+};
+
+// release: the punch withdraws at a speed until it has touched no particle for unloaded_time.
+class Release final : public Stage {
+public:
+  explicit Release(const io::ReleaseStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    engine::WallMotion motion;
+    motion.kind = engine::WallMotion::Kind::velocity;
+    motion.velocity = spec_.velocity;
+    upper(c).set_motion(std::move(motion), c.world.time());
+    free_since_ = -1.0;
+  }
+  bool done(StageContext& c) override {
+    const double t = c.world.time();
+    if (upper(c).contacts == 0) {
+      if (free_since_ < 0) free_since_ = t;
+      if (t - free_since_ >= spec_.unloaded_time) return finish(c, "punch unloaded");
+    } else {
+      free_since_ = -1.0;
+    }
+    if (elapsed(c) >= spec_.max_duration) {
+      c.warnings.push_back(
+          fmt::format("release stage hit max_duration = {:g} s with the punch still "
+                      "touching the compact",
+                      spec_.max_duration));
+      return finish(c, "max_duration");
+    }
+    return false;
+  }
+  double progress(const StageContext& c) const override {
+    if (free_since_ < 0) return 0.5 * elapsed(c) / spec_.max_duration;
+    return 0.5 + 0.5 * (c.world.time() - free_since_) / spec_.unloaded_time;
+  }
+  std::string ended_by() const override { return ended_by_; }
+
+private:
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    hold_wall_here(upper(c), c.world.time());
+    return true;
+  }
+  io::ReleaseStage spec_;
+  double free_since_ = -1.0;
+  std::string ended_by_;
+};
+
+} // namespace
+
+std::unique_ptr<Stage> make_stage(const io::Stage& spec) {
+  return std::visit(
+      [](const auto& s) -> std::unique_ptr<Stage> {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, io::FillStage>) return std::make_unique<Fill>(s);
+        if constexpr (std::is_same_v<T, io::SettleStage>) return std::make_unique<Settle>(s);
+        if constexpr (std::is_same_v<T, io::PressStage>) return std::make_unique<Press>(s);
+        if constexpr (std::is_same_v<T, io::HoldStage>) return std::make_unique<Hold>(s);
+        if constexpr (std::is_same_v<T, io::ReleaseStage>) return std::make_unique<Release>(s);
+      },
+      spec.spec);
+}
+
+} // namespace tamp::process

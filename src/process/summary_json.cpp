@@ -1,0 +1,96 @@
+#include "process/summary_json.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include "core/diagnostics.hpp"
+#include "tamp/version.hpp"
+
+namespace tamp::process {
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    switch (c) {
+    case '"':
+      o += "\\\"";
+      break;
+    case '\\':
+      o += "\\\\";
+      break;
+    case '\n':
+      o += "\\n";
+      break;
+    case '\t':
+      o += "\\t";
+      break;
+    default:
+      if (static_cast<unsigned char>(c) < 0x20)
+        o += fmt::format("\\u{:04x}", static_cast<int>(c));
+      else
+        o += c;
+    }
+  }
+  return o + "\"";
+}
+
+namespace {
+// JSON has no NaN or infinity.
+std::string num(double v) {
+  return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null";
+}
+} // namespace
+
+void write_summary(const std::string& path, const io::Model& model, const RunSummary& s) {
+  std::string o = "{\n";
+  o += fmt::format("  \"tamp_version\": {},\n", json_string(kVersion));
+  o += fmt::format("  \"case\": {},\n", json_string(model.source));
+  o += fmt::format("  \"particles\": {},\n  \"total_mass_kg\": {},\n", s.particles,
+                   num(s.total_mass));
+  o += fmt::format("  \"time_step_s\": {},\n  \"steps\": {},\n", num(model.simulation.dt), s.steps);
+  o += fmt::format("  \"wall_clock_s\": {},\n  \"particle_steps_per_second\": {},\n",
+                   num(s.wall_clock), num(s.particle_steps_per_second));
+  o += fmt::format("  \"peak_punch_pressure_Pa\": {},\n  \"peak_punch_force_N\": {},\n",
+                   num(s.peak_pressure), num(s.peak_force));
+  o += fmt::format("  \"max_relative_density\": {},\n  \"final_relative_density\": {},\n",
+                   num(s.max_relative_density), num(s.final_relative_density));
+  o += fmt::format("  \"min_bed_height_m\": {},\n  \"final_bed_height_m\": {},\n",
+                   num(s.min_bed_height), num(s.final_bed_height));
+  o += fmt::format("  \"axial_elastic_recovery\": {},\n", num(s.axial_elastic_recovery));
+  o += "  \"stages\": [\n";
+  for (std::size_t k = 0; k < s.stages.size(); ++k) {
+    const auto& st = s.stages[k];
+    o += fmt::format("    {{\"stage\": {}, \"start_s\": {}, \"end_s\": {}, \"steps\": {}, "
+                     "\"ended_by\": {}}}{}\n",
+                     json_string(st.name), num(st.start), num(st.end), st.steps,
+                     json_string(st.ended_by), k + 1 < s.stages.size() ? "," : "");
+  }
+  o += "  ],\n  \"contact_laws\": [\n";
+  for (std::size_t k = 0; k < model.pairs.size(); ++k) {
+    const auto& cp = model.pairs[k];
+    o += fmt::format(
+        "    {{\"pair\": [{}, {}], \"normal\": {}, \"tangential\": \"mindlin\", \"restitution\": "
+        "{}, "
+        "\"friction\": {}, \"rolling_friction\": {}, \"references\": {}}}{}\n",
+        json_string(model.materials[cp.a].name), json_string(model.materials[cp.b].name),
+        json_string(cp.normal), num(cp.restitution), num(cp.friction), num(cp.rolling_friction),
+        json_string("Hertz 1882; Mindlin, J. Appl. Mech. 16 (1949) 259; Tsuji et al., Powder "
+                    "Technol. 71 (1992) 239, doi:10.1016/0032-5910(92)88030-L; EDEM Hertz-Mindlin "
+                    "(no slip)"),
+        k + 1 < model.pairs.size() ? "," : "");
+  }
+  o += "  ],\n  \"warnings\": [";
+  for (std::size_t k = 0; k < s.warnings.size(); ++k)
+    o += fmt::format("{}{}", k ? ", " : "", json_string(s.warnings[k]));
+  o += "]\n}\n";
+  const std::string tmp = path + ".tmp";
+  {
+    auto f = fmt::output_file(tmp);
+    f.print("{}", o);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+} // namespace tamp::process

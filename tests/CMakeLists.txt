@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB TAMP_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(tamp_unit_tests ${TAMP_UNIT_TESTS})
+target_link_libraries(tamp_unit_tests PRIVATE tamp_lib GTest::gtest_main)
+target_compile_options(tamp_unit_tests PRIVATE ${TAMP_WARNINGS})
+target_compile_definitions(tamp_unit_tests PRIVATE TAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(tamp_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+file(GLOB TAMP_SYSTEM_TESTS CONFIGURE_DEPENDS system/*.cpp)
+add_executable(tamp_system_tests ${TAMP_SYSTEM_TESTS})
+target_link_libraries(tamp_system_tests PRIVATE tamp_lib GTest::gtest_main)
+target_compile_options(tamp_system_tests PRIVATE ${TAMP_WARNINGS})
+target_compile_definitions(tamp_system_tests PRIVATE TAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(tamp_system_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS system)
+
+# The command line as a user meets it: bad input, output files read back by VTK's own reader,
+# determinism across thread counts.
+set(TAMP_PY /usr/bin/python3)
+foreach(t cli_errors outputs)
+  add_test(NAME python.${t}
+           COMMAND ${TAMP_PY} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py $<TARGET_FILE:tamp>
+                   ${CMAKE_CURRENT_BINARY_DIR}/py_${t})
+  set_tests_properties(python.${t} PROPERTIES LABELS cli TIMEOUT 600)
+endforeach()
+
+# Every example is run as a smoke test (Release only: they are full runs).
+file(GLOB TAMP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.toml)
+foreach(example ${TAMP_EXAMPLES})
+  get_filename_component(name ${example} NAME_WE)
+  add_test(NAME example.${name}
+           COMMAND tamp run ${example} --force --quiet --output ${CMAKE_CURRENT_BINARY_DIR}/examples/${name})
+  set_tests_properties(example.${name} PROPERTIES LABELS "slow;example" TIMEOUT 900)
+endforeach()

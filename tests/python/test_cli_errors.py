@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""Broken case files: `tamp check` and `tamp run` exit with code 2 and a message that names the
+file, the line and the key, and never crash. Each file in tests/data/bad starts with
+'# expect: KEY | FRAGMENT'. Usage: test_cli_errors.py TAMP WORKDIR"""
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+tamp, work = sys.argv[1], Path(sys.argv[2])
+work.mkdir(parents=True, exist_ok=True)
+bad_dir = Path(__file__).resolve().parent.parent / "data" / "bad"
+failures = []
+checked = 0
+
+
+def run(*args):
+    return subprocess.run([tamp, *args], capture_output=True, text=True, timeout=120)
+
+
+for case in sorted(bad_dir.glob("*.toml")):
+    text = case.read_text()
+    m = re.match(r"# expect: (.*?) \| (.*)\n", text)
+    key, fragment = (m.group(1).strip(), m.group(2).strip()) if m else ("", "empty")
+    for command in (["check", str(case)], ["run", str(case), "--output", str(work / case.stem)]):
+        r = run(*command)
+        checked += 1
+        msg = r.stderr
+        problems = []
+        if r.returncode != 2:
+            problems.append(f"exit code {r.returncode}, expected 2")
+        if str(case) not in msg:
+            problems.append("the message does not name the file")
+        if key and f"'{key}'" not in msg:
+            problems.append(f"the message does not name the key '{key}'")
+        if fragment not in msg:
+            problems.append(f"the message lacks '{fragment}'")
+        if key and not re.search(re.escape(str(case)) + r":\d+:", msg):
+            problems.append("the message gives no line number")
+        if (work / case.stem / "timeseries.csv").exists():
+            problems.append("a run started despite the bad input")
+        if problems:
+            failures.append(f"{case.name} ({command[0]}): {'; '.join(problems)}\n  stderr: {msg.strip()}")
+
+r = run("run", "/nonexistent/case.toml")
+checked += 1
+if r.returncode != 2 or "cannot open" not in r.stderr:
+    failures.append(f"missing case file: exit {r.returncode}, stderr {r.stderr.strip()}")
+
+for f in failures:
+    print("FAIL", f)
+print(f"{checked - len(failures)} passed, {len(failures)} failed")
+sys.exit(1 if failures else 0)

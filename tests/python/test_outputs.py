@@ -1,0 +1,82 @@
+#!/usr/bin/python3
+"""A small die compaction run from the command line; its outputs are read back as a user would:
+every .vtp with VTK's own XML reader, the .pvd series, summary.json, timeseries.csv, and the plots.
+Usage: test_outputs.py TAMP WORKDIR"""
+import csv
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import vtk
+
+tamp, work = sys.argv[1], Path(sys.argv[2])
+root = Path(__file__).resolve().parent.parent.parent
+case = root / "tests" / "data" / "small_die.toml"
+out = work / "run"
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+r = subprocess.run([tamp, "run", str(case), "--output", str(out), "--force", "--quiet"],
+                   capture_output=True, text=True, timeout=600)
+check(r.returncode == 0, f"tamp run failed: {r.returncode} {r.stderr}")
+
+# A second run into the same directory without --force is refused and leaves the results alone.
+before = (out / "summary.json").read_text()
+r2 = subprocess.run([tamp, "run", str(case), "--output", str(out), "--quiet"], capture_output=True, text=True)
+check(r2.returncode != 0 and "--force" in r2.stderr, "an existing output directory was not protected")
+check((out / "summary.json").read_text() == before, "summary.json changed")
+
+summary = json.loads((out / "summary.json").read_text())
+for key in ("peak_punch_pressure_Pa", "max_relative_density", "final_relative_density",
+            "axial_elastic_recovery", "particles", "steps", "wall_clock_s",
+            "particle_steps_per_second", "tamp_version"):
+    check(key in summary, f"summary.json lacks {key}")
+check(summary["particles"] == 400, "summary: particle count")
+
+with open(out / "timeseries.csv", newline="") as f:
+    rows = list(csv.DictReader(f))
+for col in ("time_s", "stage", "upper_punch_z_m", "upper_punch_force_N", "lower_punch_force_N",
+            "mean_punch_pressure_Pa", "die_wall_pressure_Pa", "bed_height_m", "relative_density",
+            "kinetic_energy_J", "particle_contacts", "coordination_number"):
+    check(col in rows[0], f"timeseries.csv lacks {col}")
+check({r["stage"] for r in rows} == {"fill", "settle", "press", "hold", "release"}, "stages in series")
+
+pvd = ET.parse(out / "particles.pvd").getroot()
+datasets = pvd.findall("./Collection/DataSet")
+check(len(datasets) >= 5, f"{len(datasets)} snapshots in the .pvd")
+for ds in datasets:
+    path = out / ds.get("file")
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    poly = reader.GetOutput()
+    check(poly.GetNumberOfPoints() == 400, f"{path.name}: {poly.GetNumberOfPoints()} points")
+    check(poly.GetNumberOfVerts() == 400, f"{path.name}: {poly.GetNumberOfVerts()} vertices")
+    pd = poly.GetPointData()
+    for name, comps in (("radius", 1), ("velocity", 3), ("force", 3), ("material", 1), ("id", 1)):
+        arr = pd.GetArray(name)
+        check(arr is not None and arr.GetNumberOfComponents() == comps, f"{path.name}: array {name}")
+    radius = pd.GetArray("radius")
+    check(abs(radius.GetRange()[0] - 5e-4) < 1e-12, f"{path.name}: radius range {radius.GetRange()}")
+    # Every particle is inside the die (radius 3.5 mm).
+    b = poly.GetBounds()
+    check(max(abs(b[0]), abs(b[1]), abs(b[2]), abs(b[3])) < 3.5e-3, f"{path.name}: bounds {b}")
+
+plot = subprocess.run(["/usr/bin/python3", str(root / "scripts" / "plot_compaction.py"), str(out)],
+                      capture_output=True, text=True)
+check(plot.returncode == 0, f"plot script failed: {plot.stderr}")
+for png in ("compaction_curve.png", "pressures_vs_time.png"):
+    p = out / png
+    check(p.exists() and p.stat().st_size > 10000, f"{png} missing or empty")
+
+for f in failures:
+    print("FAIL", f)
+print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")
+sys.exit(1 if failures else 0)

@@ -1,0 +1,187 @@
+// Small die compactions that assert physics: no particle lost, the bed comes to rest, density
+// rises with punch travel, punch force equals the sum of its contact forces, mass is conserved,
+// the bed springs back, and the result does not depend on the thread count.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <sstream>
+
+#include "io/case_file.hpp"
+#include "process/simulation.hpp"
+#include "process/stage.hpp"
+
+using namespace tamp;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kCase = std::string(TAMP_TEST_DATA) + "/small_die.toml";
+
+struct Series {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return k;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double num(std::size_t row, const std::string& name) const {
+    return std::stod(rows[row][col(name)]);
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+  return out;
+}
+
+Series read_series(const fs::path& path) {
+  std::ifstream in(path);
+  Series s;
+  std::string line;
+  std::getline(in, line);
+  s.header = split(line);
+  while (std::getline(in, line)) s.rows.push_back(split(line));
+  return s;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+} // namespace
+
+// One run of the small case (seconds), checked for every physical property of the process.
+TEST(DieCompaction, FullProcessObeysThePhysics) {
+  const io::Model model = io::load_case(kCase);
+  process::RunOptions o;
+  o.out_dir = (fs::path(testing::TempDir()) / "tamp_small_die").string();
+  o.force = true;
+  o.progress = false;
+  const process::RunSummary summary = process::run_case(model, o);
+  const Series s = read_series(fs::path(o.out_dir) / "timeseries.csv");
+
+  {
+    SCOPED_TRACE("settling loses no particle and reaches rest");
+    EXPECT_EQ(summary.particles, 400u);
+    ASSERT_GE(summary.stages.size(), 2u);
+    EXPECT_EQ(summary.stages[1].name, "settle");
+    EXPECT_NE(summary.stages[1].ended_by.find("E_kin/E_pot"), std::string::npos)
+        << summary.stages[1].ended_by;
+    EXPECT_TRUE(summary.warnings.empty());
+  }
+  {
+    SCOPED_TRACE("mass is conserved");
+    const double expected = 400.0 * io::particle_mass(model);
+    EXPECT_NEAR(summary.total_mass, expected, 1e-12 * expected);
+  }
+  {
+    SCOPED_TRACE("density rises monotonically with punch travel");
+    double last_density = 0.0, last_z = 1e9;
+    std::size_t press_rows = 0;
+    for (std::size_t r = 0; r < s.rows.size(); ++r) {
+      if (s.rows[r][s.col("stage")] != "press") continue;
+      const double z = s.num(r, "upper_punch_z_m"), d = s.num(r, "relative_density");
+      EXPECT_LE(z, last_z);
+      if (s.num(r, "upper_punch_force_N") > 0) {
+        EXPECT_GE(d, last_density) << "row " << r;
+        last_density = d;
+      }
+      last_z = z;
+      ++press_rows;
+    }
+    EXPECT_GT(press_rows, 10u);
+    EXPECT_GT(summary.max_relative_density, 0.55);
+    EXPECT_NEAR(summary.peak_pressure, 0.3e6, 0.05e6);
+  }
+  {
+    SCOPED_TRACE("the bed springs back after release");
+    EXPECT_GT(summary.final_bed_height, summary.min_bed_height);
+    EXPECT_GT(summary.axial_elastic_recovery, 0.0);
+    EXPECT_EQ(s.rows.back()[s.col("stage")], "release");
+    EXPECT_EQ(s.num(s.rows.size() - 1, "upper_punch_force_N"), 0.0);
+  }
+}
+
+TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
+  const io::Model model = io::load_case(kCase);
+  analysis::DieWalls die;
+  engine::World world = process::build_world(model, die);
+  Rng rng(model.simulation.seed);
+  std::vector<std::string> warnings;
+  process::StageContext ctx{world, model, die, rng, 0.0, warnings};
+  for (std::size_t s = 0; s < 3; ++s) { // fill, settle, press
+    auto stage = process::make_stage(model.stages[s]);
+    ctx.stage_start = world.time();
+    stage->begin(ctx);
+    world.ensure_forces();
+    while (!stage->done(ctx)) world.step();
+  }
+  const engine::Wall& punch = world.walls[die.upper];
+  ASSERT_GT(punch.force.z, 1.0);
+  // (1) The reported total is the sum of the per-contact forces.
+  const auto& wc = world.wall_contacts(die.upper);
+  double sum = 0.0, hertz = 0.0;
+  std::size_t touching = 0;
+  const auto& p = world.particles;
+  const auto& hm = std::get<contact::HertzMindlin::Params>(world.model(0, 1).law);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sum += wc.force_on_wall[i].z;
+    const double overlap = p.radius[i] - (punch.point.z - p.x[i].z);
+    if (overlap > 0) {
+      ++touching;
+      hertz += 4.0 / 3.0 * hm.e_eff * std::sqrt(p.radius[i]) * std::pow(overlap, 1.5);
+    }
+  }
+  EXPECT_NEAR(sum, punch.force.z, 1e-9 * punch.force.z);
+  EXPECT_EQ(touching, punch.contacts);
+  // (2) Independently from the geometry: the Hertz forces of the particles under the punch
+  // (damping at 50 mm/s adds little).
+  EXPECT_NEAR(hertz, punch.force.z, 0.03 * punch.force.z);
+  // (3) Momentum balance: the walls carry the weight and the particles' net force.
+  double fz = 0.0, weight = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) fz += p.force[i].z, weight += p.mass[i] * 9.81;
+  double on_walls = 0.0;
+  for (const auto& w : world.walls) on_walls += w.force.z;
+  EXPECT_NEAR(on_walls + fz, -weight, 1e-9 * punch.force.z);
+}
+
+TEST(DieCompactionEngine, OneAndTwoThreadsGiveIdenticalOutput) {
+  const io::Model model = io::load_case(kCase);
+  std::string series[2];
+  for (int t = 1; t <= 2; ++t) {
+    process::RunOptions o;
+    o.out_dir = (fs::path(testing::TempDir()) / ("tamp_threads_" + std::to_string(t))).string();
+    o.force = true;
+    o.progress = false;
+    o.threads = t;
+    process::run_case(model, o);
+    series[t - 1] = slurp(fs::path(o.out_dir) / "timeseries.csv");
+    EXPECT_EQ(slurp(fs::path(o.out_dir) / "particles_0004.vtp").size() > 1000, true);
+  }
+  ASSERT_GT(series[0].size(), 1000u);
+  EXPECT_TRUE(series[0] == series[1]) << "timeseries.csv differs between 1 and 2 threads";
+  // The last snapshots too: positions and velocities to the last digit written.
+  EXPECT_EQ(slurp(fs::path(testing::TempDir()) / "tamp_threads_1" / "particles_0004.vtp"),
+            slurp(fs::path(testing::TempDir()) / "tamp_threads_2" / "particles_0004.vtp"));
+}
+
+TEST(DieCompactionEngine, AnExistingOutputDirectoryIsNotOverwritten) {
+  const io::Model model = io::load_case(kCase);
+  const fs::path dir = fs::path(testing::TempDir()) / "tamp_existing";
+  fs::create_directories(dir);
+  { std::ofstream(dir / "precious.txt") << "results of last night"; }
+  process::RunOptions o;
+  o.out_dir = dir.string();
+  o.progress = false;
+  EXPECT_THROW(process::run_case(model, o), RunError);
+  EXPECT_TRUE(fs::exists(dir / "precious.txt"));
+}

@@ -1,0 +1,176 @@
+// Case-file validation: every problem reported at once, each with file, line, key and unit.
+#include <gtest/gtest.h>
+
+#include "io/case_file.hpp"
+
+using namespace tamp;
+
+namespace {
+
+const char* kGood = R"(
+[materials.powder]
+density = 2500.0
+youngs_modulus = "100 MPa"
+poisson_ratio = 0.3
+[materials.steel]
+density = 7850.0
+youngs_modulus = 2.1e11
+poisson_ratio = 0.3
+[[contacts]]
+pair = ["powder", "powder"]
+normal = "hertz_mindlin"
+restitution = 0.5
+friction = 0.5
+rolling_friction = 0.0
+[[contacts]]
+pair = ["powder", "steel"]
+normal = "hertz_mindlin"
+restitution = 0.5
+friction = 0.3
+rolling_friction = 0.0
+[powder]
+material = "powder"
+diameter = "1 mm"
+count = 100
+[die]
+radius = "4 mm"
+height = "30 mm"
+material = "steel"
+[[process]]
+stage = "fill"
+[[process]]
+stage = "press"
+velocity = 0.05
+target_force = "10 N"
+)";
+
+std::vector<Problem> problems_of(const std::string& text) {
+  try {
+    io::parse_case(text, "case.toml", "");
+  } catch (const InputError& e) {
+    return e.diagnostics().problems();
+  }
+  return {};
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+bool has(const std::vector<Problem>& ps, const std::string& key, const std::string& fragment,
+         int line = -1) {
+  for (const auto& p : ps)
+    if (p.key == key && p.message.find(fragment) != std::string::npos &&
+        (line < 0 || p.line == line) && p.file == "case.toml")
+      return true;
+  return false;
+}
+
+std::string dump(const std::vector<Problem>& ps) {
+  std::string s;
+  for (const auto& p : ps)
+    s += p.file + ":" + std::to_string(p.line) + " " + p.key + ": " + p.message + "\n";
+  return s;
+}
+
+} // namespace
+
+TEST(CaseFile, GoodCaseResolvesUnitsAndDefaults) {
+  const io::Model m = io::parse_case(kGood, "case.toml", "");
+  EXPECT_DOUBLE_EQ(m.materials[0].elastic.youngs_modulus, 1e8);
+  EXPECT_DOUBLE_EQ(m.powder.diameter, 1e-3);
+  EXPECT_DOUBLE_EQ(m.die.radius, 4e-3);
+  EXPECT_TRUE(m.simulation.dt_auto);
+  EXPECT_GT(m.simulation.dt, 1e-7);
+  EXPECT_LT(m.simulation.dt, 1e-5);
+  ASSERT_EQ(m.stages.size(), 2u);
+  EXPECT_DOUBLE_EQ(*std::get<io::PressStage>(m.stages[1].spec).target_force, 10.0);
+  EXPECT_EQ(m.output.dir, "out/case");
+  EXPECT_NE(io::describe(m).find("time_step"), std::string::npos);
+}
+
+TEST(CaseFile, SyntaxErrorNamesTheLine) {
+  const auto ps = problems_of("[materials.powder]\ndensity = = 3\n");
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].line, 2);
+  EXPECT_NE(ps[0].message.find("syntax"), std::string::npos);
+}
+
+TEST(CaseFile, UnknownKeyGetsASuggestion) {
+  const auto ps = problems_of(replace(kGood, "poisson_ratio = 0.3\n[materials.steel]",
+                                      "poison_ratio = 0.3\n[materials.steel]"));
+  EXPECT_TRUE(has(ps, "materials.powder.poison_ratio", "did you mean 'poisson_ratio'?", 5))
+      << dump(ps);
+  EXPECT_TRUE(has(ps, "materials.powder.poisson_ratio", "required key is missing")) << dump(ps);
+}
+
+TEST(CaseFile, AllProblemsAreReportedAtOnce) {
+  std::string t = replace(kGood, "density = 2500.0", "density = -1.0");
+  t = replace(t, "poisson_ratio = 0.3\n[materials.steel]",
+              "poisson_ratio = 0.5\n[materials.steel]");
+  t = replace(t, "restitution = 0.5\nfriction = 0.5", "restitution = 1.5\nfriction = 0.5");
+  t = replace(t, "diameter = \"1 mm\"", "diameter = \"1 MPa\"");
+  t = replace(t, "count = 100", "count = \"many\"");
+  const auto ps = problems_of(t);
+  EXPECT_TRUE(has(ps, "materials.powder.density", "must be > 0", 3)) << dump(ps);
+  EXPECT_TRUE(has(ps, "materials.powder.poisson_ratio", "in (-1, 0.5)", 5)) << dump(ps);
+  EXPECT_TRUE(has(ps, "contacts[0].restitution", "in (0, 1]")) << dump(ps);
+  EXPECT_TRUE(has(ps, "powder.diameter", "expects m")) << dump(ps);
+  EXPECT_TRUE(has(ps, "powder.count", "expected an integer")) << dump(ps);
+}
+
+TEST(CaseFile, MissingSectionsAndKeys) {
+  const auto ps = problems_of("[simulation]\nseed = 1\n");
+  for (const char* key : {"materials", "contacts", "powder", "die", "process"})
+    EXPECT_TRUE(has(ps, key, "required key is missing")) << key << "\n" << dump(ps);
+}
+
+TEST(CaseFile, NoSilentDefaultForAMissingPairLaw) {
+  const auto ps = problems_of(
+      replace(kGood, "pair = [\"powder\", \"steel\"]", "pair = [\"steel\", \"steel\"]"));
+  EXPECT_TRUE(has(ps, "contacts", "no [[contacts]] entry for the pair (\"powder\", \"steel\")"))
+      << dump(ps);
+}
+
+TEST(CaseFile, UnknownNamesGetSuggestions) {
+  auto ps = problems_of(replace(kGood, "normal = \"hertz_mindlin\"", "normal = \"hertz_mindin\""));
+  EXPECT_TRUE(has(ps, "contacts[0].normal", "did you mean 'hertz_mindlin'?")) << dump(ps);
+  ps = problems_of(replace(kGood, "stage = \"press\"", "stage = \"pres\""));
+  EXPECT_TRUE(has(ps, "process[1].stage", "did you mean 'press'?")) << dump(ps);
+  ps = problems_of(
+      replace(kGood, "material = \"powder\"\ndiameter", "material = \"powdr\"\ndiameter"));
+  EXPECT_TRUE(has(ps, "powder.material", "did you mean 'powder'?")) << dump(ps);
+}
+
+TEST(CaseFile, TimeStepAboveTheStabilityLimitIsRefused) {
+  const auto ps = problems_of(std::string("[simulation]\ntime_step = 1e-3\n") + kGood);
+  EXPECT_TRUE(has(ps, "simulation.time_step", "above the stability limit", 2)) << dump(ps);
+}
+
+TEST(CaseFile, ContradictoryAndImpossibleSettings) {
+  auto ps = problems_of(replace(kGood, "velocity = 0.05", "velocity = 0.05\nprofile = \"p.csv\""));
+  EXPECT_TRUE(has(ps, "process[1].profile", "not both")) << dump(ps);
+  ps = problems_of(replace(kGood, "count = 100", "count = 100\nmass = 1e-3"));
+  EXPECT_TRUE(has(ps, "powder.count", "not both")) << dump(ps);
+  ps = problems_of(replace(kGood, "count = 100", "count = 100000"));
+  EXPECT_TRUE(has(ps, "die.height", "the fill needs a die")) << dump(ps);
+  ps = problems_of(replace(kGood, "target_force = \"10 N\"", ""));
+  EXPECT_TRUE(has(ps, "process[1].target_pressure", "needs a target")) << dump(ps);
+  ps = problems_of(replace(kGood, "stage = \"fill\"", "stage = \"hold\"\nduration = 1e-3"));
+  EXPECT_TRUE(has(ps, "process[0].stage", "must be 'fill'")) << dump(ps);
+  ps = problems_of(replace(kGood, "velocity = 0.05", "velocity = nan"));
+  EXPECT_TRUE(has(ps, "process[1].velocity", "finite")) << dump(ps);
+  ps = problems_of(replace(kGood, "radius = \"4 mm\"", "radius = 1e400"));
+  EXPECT_FALSE(ps.empty());
+}
+
+TEST(CaseFile, MissingFilesAreNamed) {
+  auto ps = problems_of(replace(kGood, "velocity = 0.05", "profile = \"no_such_profile.csv\""));
+  bool found = false;
+  for (const auto& p : ps)
+    found |= p.file == "no_such_profile.csv" && p.message.find("cannot open") != std::string::npos;
+  EXPECT_TRUE(found) << dump(ps);
+  EXPECT_THROW(io::load_case("/nonexistent/case.toml"), InputError);
+}

@@ -1,0 +1,58 @@
+// The linked-cell search finds exactly the pairs of the brute-force oracle.
+#include <gtest/gtest.h>
+
+#include "core/rng.hpp"
+#include "engine/neighbour_search.hpp"
+
+using namespace tamp;
+
+namespace {
+
+struct Cloud {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+};
+
+Cloud random_cloud(std::size_t n, double size_ratio, std::uint64_t seed, double box) {
+  Rng rng(seed);
+  Cloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.x.push_back({rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)});
+    c.r.push_back(1e-4 * (1.0 + (size_ratio - 1.0) * rng.uniform()));
+  }
+  return c;
+}
+
+} // namespace
+
+TEST(NeighbourSearch, CellsEqualBruteForceOnPolydisperseSets) {
+  for (const double ratio : {1.0, 3.0, 7.0}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      const Cloud c = random_cloud(1500, ratio, seed, 4e-3);
+      const double skin = 2e-5;
+      const auto cells = engine::find_pairs_cells(c.x, c.r, skin);
+      const auto brute = engine::find_pairs_brute_force(c.x, c.r, skin);
+      ASSERT_FALSE(brute.empty());
+      EXPECT_EQ(cells, brute) << "size ratio " << ratio << ", seed " << seed;
+    }
+  }
+}
+
+TEST(NeighbourSearch, AFarAwayParticleDoesNotBreakTheGrid) {
+  Cloud c = random_cloud(500, 2.0, 9, 2e-3);
+  c.x.push_back({10.0, -5.0, 3.0}); // an escaped particle, kilometres of cells away
+  c.r.push_back(1e-4);
+  EXPECT_EQ(engine::find_pairs_cells(c.x, c.r, 1e-5),
+            engine::find_pairs_brute_force(c.x, c.r, 1e-5));
+}
+
+TEST(NeighbourSearch, PairsAreCanonicalAndSorted) {
+  const Cloud c = random_cloud(800, 2.0, 4, 3e-3);
+  const auto pairs = engine::find_pairs_cells(c.x, c.r, 1e-5);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    EXPECT_LT(pairs[k].i, pairs[k].j);
+    if (k > 0) {
+      EXPECT_TRUE(pairs[k - 1] < pairs[k]);
+    }
+  }
+}
