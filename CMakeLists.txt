@@ -19,6 +19,10 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 # Warnings are errors on our own sources only; third-party headers are included as system headers.
 set(TAMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 
+# sqrt() never needs to set errno here; without this, every sqrt carries a branch to the libm call.
+# (No -ffast-math: results must stay IEEE-exact and reproducible, and NaN checks must work.)
+add_compile_options(-fno-math-errno)
+
 if(TAMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

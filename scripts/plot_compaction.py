@@ -64,8 +64,12 @@ def main():
         for k in range(1, len(stages)):
             if stages[k] != stages[k - 1]:
                 a.axvline(t_ms[k], color="0.6", lw=0.8, ls="--")
-    for k in range(len(stages)):
-        if k == 0 or stages[k] != stages[k - 1]:
+    # Label each stage at its start, skipping stages too short to see (the instantaneous fill).
+    starts = [k for k in range(len(stages)) if k == 0 or stages[k] != stages[k - 1]]
+    span = max(t_ms[-1] - t_ms[0], 1e-12)
+    for n, k in enumerate(starts):
+        end = t_ms[starts[n + 1]] if n + 1 < len(starts) else t_ms[-1]
+        if end - t_ms[k] > 0.02 * span:
             a2.text(t_ms[k], a2.get_ylim()[1], " " + stages[k], va="top", fontsize=8, color="0.3")
     fig.suptitle("Pressures and bed height")
     fig.tight_layout()

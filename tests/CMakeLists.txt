@@ -1,3 +1,5 @@
+# Run the tests one at a time (scripts/test.sh does): most are multi-threaded, and two OpenMP
+# processes sharing two cores slow each other down tens of times on a virtual machine.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -55,7 +55,7 @@ for rep in $(seq 1 "$REPEATS"); do
             psps=$(sed -E 's/.*psps=([^ ]+).*/\1/' <<< "$line")
             ;;
           liggghts | lammps)
-            line=$(RUNDIR="$WORK/runs" "$P/run_compaction.sh" "$code" "$WORK/pack/pack_$t" "$np" "${code}_${t}_np${np}_r${rep}")
+            line=$(RUNDIR="$WORK/runs" "$P/run_compaction.sh" "$code" "$WORK/pack/pack_$t" "$np" "${code}_${t}_np${np}_r${rep}" | grep '^RESULT' | tail -1)
             log="$WORK/runs/log.${code}_${t}_np${np}_r${rep}"
             loop=$(grep "^Loop time" "$log" | tail -1 | awk '{print $4}')
             psps=$(python3 -c "print($n * 10000 / $loop)")

@@ -50,6 +50,12 @@ struct HertzMindlin {
   }
 };
 
+// The history as seen from the other body (i and j swapped): the spring is the displacement of j
+// relative to i, so it changes sign.
+inline HertzMindlin::State swapped(const HertzMindlin::State& s) noexcept {
+  return {-s.xi};
+}
+
 // Rotates a stored tangential spring into the current tangent plane, keeping its length
 // (physics/contact-laws.md 0.4 step 1), so that a rigid rotation of a stuck pair does not change
 // |F_t|.
@@ -83,16 +89,16 @@ inline std::pair<ContactForce, HertzMindlin::State> evaluate(const HertzMindlin:
   Vec3 ft;
   if (p.coulomb_limit == CoulombLimit::total) {
     ft = -st * next.xi - ct * k.v_tangential;
-    const double ft_len = norm(ft);
-    if (ft_len > f_coulomb) {
-      ft = ft_len > 0.0 ? ft * (f_coulomb / ft_len) : Vec3{};
+    const double ft_len2 = norm2(ft); // squared: the sqrt is only needed when sliding
+    if (ft_len2 > f_coulomb * f_coulomb) {
+      ft = ft * (f_coulomb / std::sqrt(ft_len2));
       next.xi = -(1.0 / st) * (ft + ct * k.v_tangential); // spring sits exactly at the limit
     }
   } else {
     const Vec3 spring = -st * next.xi;
-    const double spring_len = norm(spring);
-    if (spring_len > f_coulomb) {
-      ft = spring * (f_coulomb / spring_len); // sliding: no tangential damping (LIGGGHTS)
+    const double spring_len2 = norm2(spring);
+    if (spring_len2 > f_coulomb * f_coulomb) {
+      ft = spring * (f_coulomb / std::sqrt(spring_len2)); // sliding: no damping (LIGGGHTS)
       next.xi = -(1.0 / st) * ft;
     } else {
       ft = spring - ct * k.v_tangential;

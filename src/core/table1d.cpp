@@ -31,7 +31,7 @@ Table1D Table1D::read_csv(const std::string& path, Diagnostics& diag) {
   std::vector<double> xs, ys;
   std::string line;
   int lineno = 0;
-  bool seen_data = false;
+  bool seen_data = false, header_seen = false;
   const std::size_t problems_before = diag.problems().size();
   while (std::getline(in, line)) {
     ++lineno;
@@ -44,7 +44,10 @@ Table1D Table1D::read_csv(const std::string& path, Diagnostics& diag) {
         comma != std::string_view::npos && v.find(',', comma + 1) == std::string_view::npos &&
         parse_double(v.substr(0, comma), x) && parse_double(v.substr(comma + 1), y);
     if (!two_numbers) {
-      if (!seen_data && xs.empty() && lineno == 1) continue; // a header line
+      if (!seen_data && !header_seen) { // one header line of column names before the data
+        header_seen = true;
+        continue;
+      }
       diag.error(path, lineno, "",
                  fmt::format("expected two finite numbers 'x,y', got '{}'", line));
       continue;

@@ -68,6 +68,35 @@ std::string_view si_unit(Dimension d) noexcept {
   return "?";
 }
 
+std::string_view dimension_name(Dimension d) noexcept {
+  switch (d) {
+  case Dimension::dimensionless:
+    return "a pure number";
+  case Dimension::length:
+    return "length";
+  case Dimension::time:
+    return "time";
+  case Dimension::mass:
+    return "mass";
+  case Dimension::density:
+    return "density";
+  case Dimension::pressure:
+    return "pressure";
+  case Dimension::velocity:
+    return "velocity";
+  case Dimension::acceleration:
+    return "acceleration";
+  case Dimension::force:
+    return "force";
+  }
+  return "?";
+}
+
+std::string expected_quantity(Dimension d) {
+  if (d == Dimension::dimensionless) return "a dimensionless number";
+  return fmt::format("a {} in {}", dimension_name(d), si_unit(d));
+}
+
 ParsedQuantity parse_quantity(std::string_view text, Dimension d) {
   text = trim(text);
   double value = 0.0;
@@ -80,8 +109,8 @@ ParsedQuantity parse_quantity(std::string_view text, Dimension d) {
   for (const auto& row : kUnits) {
     if (row.symbol != unit) continue;
     if (row.dimension != d)
-      return {0.0, fmt::format("unit '{}' is a unit of {}, but this key expects {}", unit,
-                               si_unit(row.dimension), si_unit(d))};
+      return {0.0, fmt::format("'{}' is a unit of {}, but this key expects {}", unit,
+                               dimension_name(row.dimension), expected_quantity(d))};
     return {value * row.to_si, {}};
   }
   return {0.0, fmt::format("unknown unit '{}' (expected {} or a multiple such as mm, MPa, ms)",

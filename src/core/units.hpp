@@ -27,6 +27,11 @@ struct ParsedQuantity {
   std::string error;  // empty on success
 };
 
+// "length", "pressure", ... for messages.
+std::string_view dimension_name(Dimension d) noexcept;
+// "a length in m", "a dimensionless number": what a key of dimension d expects.
+std::string expected_quantity(Dimension d);
+
 // Parses "value unit" (spaces optional: "7mm" works too) for a quantity of dimension d.
 ParsedQuantity parse_quantity(std::string_view text, Dimension d);
 

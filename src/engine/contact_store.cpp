@@ -1,5 +1,8 @@
 #include "engine/contact_store.hpp"
 
+#include <algorithm>
+#include <numeric>
+
 namespace tamp::engine {
 
 void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles) {
@@ -31,9 +34,38 @@ void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_parti
   pair_of.resize(offset[n_particles]);
   std::vector<std::uint32_t> cursor(offset.begin(), offset.end() - 1);
   for (std::uint32_t k = 0; k < pairs.size(); ++k) {
-    pair_of[cursor[pairs[k].i]++] = k;
-    pair_of[cursor[pairs[k].j]++] = k;
+    pair_of[cursor[pairs[k].i]++] = k << 1;
+    pair_of[cursor[pairs[k].j]++] = (k << 1) | 1u;
   }
+}
+
+void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
+  const std::size_t np = pairs.size();
+  std::vector<PairIndex> renamed(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    std::uint32_t a = new_of[pairs[k].i], b = new_of[pairs[k].j];
+    if (a > b) {
+      std::swap(a, b);
+      state[k] = contact::swapped(state[k]);
+    }
+    renamed[k] = {a, b};
+  }
+  std::vector<std::uint32_t> order(np);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t x, std::uint32_t y) { return renamed[x] < renamed[y]; });
+  std::vector<PairIndex> sorted_pairs(np);
+  std::vector<contact::LawState> sorted_state(np);
+  std::vector<std::uint8_t> sorted_touching(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    sorted_pairs[k] = renamed[order[k]];
+    sorted_state[k] = state[order[k]];
+    sorted_touching[k] = touching[order[k]];
+  }
+  pairs.swap(sorted_pairs);
+  state.swap(sorted_state);
+  touching.swap(sorted_touching);
+  // The per-step results and the CSR lists are rebuilt by the rebuild() that follows.
 }
 
 } // namespace tamp::engine

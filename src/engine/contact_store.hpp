@@ -18,13 +18,18 @@ struct ContactStore {
   std::vector<Vec3> force_on_j; // the force on i is its negative
   std::vector<Vec3> torque_i, torque_j;
   std::vector<double> normal_force;
-  // CSR: the pairs of particle p are pair_of[offset[p] .. offset[p+1]), in increasing pair order.
+  // CSR: the pairs of particle p are entries offset[p] .. offset[p+1] of pair_of, in increasing
+  // pair order; an entry is (pair index << 1) | (1 if p is the pair's j), so the force sum needs
+  // no look-up of the pair itself.
   std::vector<std::uint32_t> offset, pair_of;
 
   std::size_t size() const noexcept { return pairs.size(); }
 
   // Replaces the candidate list, carrying over the history of pairs present in both lists.
   void rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles);
+  // Particles were re-numbered (new_of[old] = new): keeps every pair and its history, in canonical
+  // order again. A pair whose ends swap has its history seen from the other body.
+  void renumber(const std::vector<std::uint32_t>& new_of);
 };
 
 } // namespace tamp::engine

@@ -1,5 +1,6 @@
 #include "engine/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -12,6 +13,8 @@ namespace tamp::engine {
 namespace {
 // Below this many items a loop runs serially: forking threads costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
+// Particles are re-ordered in space at every this many neighbour-list builds.
+constexpr std::int64_t kReorderEvery = 20;
 } // namespace
 
 World::World(EngineSettings settings, std::size_t n_materials,
@@ -72,10 +75,50 @@ void World::rebuild_neighbours() {
           "beyond the law's validity",
           particles.id[i], time_, steps_));
   }
+  if (rebuilds_ % kReorderEvery == 0) reorder_particles();
   contacts_.rebuild(find_pairs_cells(particles.x, particles.radius, settings_.skin), n);
   x_at_build_ = particles.x;
   rebuild_pending_ = false;
   ++rebuilds_;
+}
+
+void World::reorder_particles() {
+  const std::size_t n = particles.size();
+  if (n < 2) return;
+  // Order by cell of a grid of edge 2 r_max (z, then y, then x): particles that touch sit close in
+  // memory, so the pair loop reads them from cache.
+  auto& p = particles;
+  Vec3 lo = p.x[0];
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = {std::min(lo.x, p.x[i].x), std::min(lo.y, p.x[i].y), std::min(lo.z, p.x[i].z)};
+    r_max = std::max(r_max, p.radius[i]);
+  }
+  const double cell = 2.0 * r_max;
+  auto coord = [&](double v, double origin) {
+    return static_cast<std::uint64_t>(std::min((v - origin) / cell, 1.0e6));
+  };
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i)
+    key[i] = (coord(p.x[i].z, lo.z) << 42) | (coord(p.x[i].y, lo.y) << 21) | coord(p.x[i].x, lo.x);
+  std::vector<std::uint32_t> order(n); // order[new] = old
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  std::vector<std::uint32_t> new_of(n);
+  for (std::uint32_t k = 0; k < n; ++k) new_of[order[k]] = k;
+
+  auto permute = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out(v.size());
+    for (std::size_t k = 0; k < n; ++k) out[k] = v[order[k]];
+    v.swap(out);
+  };
+  permute(p.x), permute(p.v), permute(p.omega), permute(p.force), permute(p.torque);
+  permute(p.radius), permute(p.mass), permute(p.inertia), permute(p.material), permute(p.id);
+  for (auto& wc : wall_contacts_) {
+    permute(wc.state), permute(wc.touching), permute(wc.force_on_wall), permute(wc.normal_force);
+  }
+  contacts_.renumber(new_of);
 }
 
 void World::compute_pair_forces() {
@@ -91,12 +134,15 @@ void World::compute_pair_forces() {
     const double rsum = p.radius[i] + p.radius[j];
     const double dist2 = norm2(d);
     if (dist2 >= rsum * rsum) {
-      c.touching[k] = 0;
-      c.state[k] = {}; // contact lost: its history is deleted (physics/contact-laws.md M1)
-      c.force_on_j[k] = {};
-      c.torque_i[k] = {};
-      c.torque_j[k] = {};
-      c.normal_force[k] = 0.0;
+      // An open pair's slot is kept zeroed, so only a pair that just opened needs writing.
+      if (c.touching[k]) {
+        c.touching[k] = 0;
+        c.state[k] = {}; // contact lost: its history is deleted (physics/contact-laws.md M1)
+        c.force_on_j[k] = {};
+        c.torque_i[k] = {};
+        c.torque_j[k] = {};
+        c.normal_force[k] = 0.0;
+      }
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -144,10 +190,12 @@ void World::compute_wall_forces() {
     for (std::size_t i = 0; i < n; ++i) {
       const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
       if (!g.touching) {
-        wc.touching[i] = 0;
-        wc.state[i] = {};
-        wc.force_on_wall[i] = {};
-        wc.normal_force[i] = 0.0;
+        if (wc.touching[i]) {
+          wc.touching[i] = 0;
+          wc.state[i] = {};
+          wc.force_on_wall[i] = {};
+          wc.normal_force[i] = 0.0;
+        }
         continue;
       }
       // The particle is body i, the wall body j (R = infinity, m = infinity).
@@ -196,13 +244,13 @@ void World::gather_forces() {
     Vec3 f = p.mass[i] * g;
     Vec3 t{};
     for (std::uint32_t q = c.offset[i]; q < c.offset[i + 1]; ++q) {
-      const std::uint32_t k = c.pair_of[q];
-      if (c.pairs[k].i == i) {
-        f -= c.force_on_j[k];
-        t += c.torque_i[k];
-      } else {
+      const std::uint32_t entry = c.pair_of[q], k = entry >> 1;
+      if (entry & 1u) {
         f += c.force_on_j[k];
         t += c.torque_j[k];
+      } else {
+        f -= c.force_on_j[k];
+        t += c.torque_i[k];
       }
     }
     p.force[i] = f;

@@ -64,6 +64,7 @@ public:
 
 private:
   void rebuild_neighbours();
+  void reorder_particles();
   bool needs_rebuild() const;
   void compute_pair_forces();
   void compute_wall_forces();

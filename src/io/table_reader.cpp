@@ -78,8 +78,10 @@ std::optional<double> node_quantity(const toml::node& node, Dimension dim, std::
     }
     return q.value;
   }
-  error = fmt::format("expected a number in {} (or a string such as \"1.5 {}\"), got a {}",
-                      si_unit(dim), si_unit(dim), type_name(node.type()));
+  error = dim == Dimension::dimensionless
+              ? fmt::format("expected a dimensionless number, got a {}", type_name(node.type()))
+              : fmt::format("expected {} (or a string such as \"1.5 {}\"), got a {}",
+                            expected_quantity(dim), si_unit(dim), type_name(node.type()));
   return std::nullopt;
 }
 
@@ -107,7 +109,7 @@ const toml::node* TableReader::find(const std::string& key, Need need, const cha
 
 std::optional<double> TableReader::quantity(const std::string& key, Dimension dim, Need need,
                                             Bounds bounds) {
-  const std::string expected = fmt::format("a number in {}", si_unit(dim));
+  const std::string expected = expected_quantity(dim);
   const toml::node* n = find(key, need, expected.c_str());
   if (!n) return std::nullopt;
   std::string err;
@@ -117,8 +119,10 @@ std::optional<double> TableReader::quantity(const std::string& key, Dimension di
     return std::nullopt;
   }
   if (!bounds.contains(*v)) {
-    error(key, fmt::format("value {:g} {} is out of range: must be {}", *v, si_unit(dim),
-                           bounds.describe()));
+    const std::string unit =
+        dim == Dimension::dimensionless ? "" : fmt::format(" {}", si_unit(dim));
+    error(key,
+          fmt::format("value {:g}{} is out of range: must be {}", *v, unit, bounds.describe()));
     return std::nullopt;
   }
   return v;

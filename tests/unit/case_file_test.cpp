@@ -117,7 +117,7 @@ TEST(CaseFile, AllProblemsAreReportedAtOnce) {
   EXPECT_TRUE(has(ps, "materials.powder.density", "must be > 0", 3)) << dump(ps);
   EXPECT_TRUE(has(ps, "materials.powder.poisson_ratio", "in (-1, 0.5)", 5)) << dump(ps);
   EXPECT_TRUE(has(ps, "contacts[0].restitution", "in (0, 1]")) << dump(ps);
-  EXPECT_TRUE(has(ps, "powder.diameter", "expects m")) << dump(ps);
+  EXPECT_TRUE(has(ps, "powder.diameter", "expects a length in m")) << dump(ps);
   EXPECT_TRUE(has(ps, "powder.count", "expected an integer")) << dump(ps);
 }
 

@@ -29,7 +29,11 @@ TEST(ContactStore, RebuildCarriesHistoryOfSurvivingPairs) {
     for (const auto& pr : store.pairs) expected += (pr.i == p || pr.j == p);
     EXPECT_EQ(store.offset[p + 1] - store.offset[p], expected);
     for (std::uint32_t q = store.offset[p] + 1; q < store.offset[p + 1]; ++q)
-      EXPECT_LT(store.pair_of[q - 1], store.pair_of[q]);
+      EXPECT_LT(store.pair_of[q - 1] >> 1, store.pair_of[q] >> 1);
+    for (std::uint32_t q = store.offset[p]; q < store.offset[p + 1]; ++q) {
+      const auto& pr = store.pairs[store.pair_of[q] >> 1];
+      EXPECT_EQ(store.pair_of[q] & 1u ? pr.j : pr.i, p);
+    }
   }
 }
 
