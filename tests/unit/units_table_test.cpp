@@ -18,7 +18,8 @@ TEST(Units, ParsesValuesWithUnits) {
 }
 
 TEST(Units, RejectsWrongOrUnknownUnits) {
-  EXPECT_NE(parse_quantity("7 MPa", Dimension::length).error.find("expects a length in m"), std::string::npos);
+  EXPECT_NE(parse_quantity("7 MPa", Dimension::length).error.find("expects a length in m"),
+            std::string::npos);
   EXPECT_NE(parse_quantity("7 furlongs", Dimension::length).error.find("unknown unit"),
             std::string::npos);
   EXPECT_FALSE(parse_quantity("seven mm", Dimension::length).error.empty());
