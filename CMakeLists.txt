@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(TAMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TAMP_BUILD_TESTS "Build the test suite" ON)
 option(TAMP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(TAMP_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -22,6 +23,12 @@ set(TAMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conve
 # sqrt() never needs to set errno here; without this, every sqrt carries a branch to the libm call.
 # (No -ffast-math: results must stay IEEE-exact and reproducible, and NaN checks must work.)
 add_compile_options(-fno-math-errno)
+
+if(TAMP_FUZZ)
+  # Coverage instrumentation for every source the fuzzer reaches, plus ASan and UBSan.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(TAMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -49,4 +56,7 @@ if(TAMP_BUILD_TESTS)
 endif()
 if(TAMP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(TAMP_FUZZ)
+  add_subdirectory(fuzz)
 endif()

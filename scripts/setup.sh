@@ -8,7 +8,7 @@ packages=(
   libomp-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-vtk9
-  clang-format
+  clang-format clang libclang-rt-14-dev
 )
 
 missing=()

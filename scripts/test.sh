@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command (and what CI runs): install dependencies, build, and run the whole
-# test suite in Release, then the fast tests again under AddressSanitizer + UBSan.
+# test suite in Release, then the fast tests again under AddressSanitizer + UBSan, then a bounded
+# libFuzzer run of the case-file parser.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -9,3 +10,4 @@ scripts/build.sh release
 ctest --preset release
 scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
+scripts/fuzz.sh 60

@@ -20,12 +20,15 @@ gtest_discover_tests(tamp_system_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sy
 # The command line as a user meets it: bad input, output files read back by VTK's own reader,
 # determinism across thread counts.
 set(TAMP_PY /usr/bin/python3)
-foreach(t cli_errors outputs)
+foreach(t cli_errors outputs checkpoint)
   add_test(NAME python.${t}
            COMMAND ${TAMP_PY} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py $<TARGET_FILE:tamp>
                    ${CMAKE_CURRENT_BINARY_DIR}/py_${t})
-  set_tests_properties(python.${t} PROPERTIES LABELS cli TIMEOUT 600)
+  set_tests_properties(python.${t} PROPERTIES LABELS cli TIMEOUT 900)
 endforeach()
+# Six runs of the small die: Release only (the sanitizer build covers checkpoints in
+# tests/system/checkpoint_test.cpp).
+set_tests_properties(python.checkpoint PROPERTIES LABELS "cli;slow")
 
 # Every example is run as a smoke test (Release only: they are full runs).
 file(GLOB TAMP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.toml)

@@ -1,5 +1,6 @@
 // tamp: DEM for powder die compaction. Commands: run, check, bench.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
 
@@ -16,6 +17,7 @@ constexpr int kRunError = 3;
 
 int run_command(const std::string& case_path, const tamp::process::RunOptions& opts) {
   const tamp::io::Model model = tamp::io::load_case(case_path);
+  for (const auto& w : model.warnings) fmt::print(stderr, "warning: {}\n", w);
   const auto s = tamp::process::run_case(model, opts);
   fmt::print("tamp {}: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s)\n",
              tamp::kVersion, s.particles, s.steps, s.wall_clock, s.particle_steps_per_second);
@@ -48,6 +50,9 @@ int main(int argc, char** argv) {
   run->add_option("--output", run_opts.out_dir,
                   "output directory (default: the case's [output] dir)");
   run->add_flag("--quiet", quiet, "no progress line");
+  run->add_flag("--resume", run_opts.resume,
+                "continue from the checkpoint in the output directory (after a crash, a kill or a "
+                "Ctrl-C)");
 
   std::string check_path;
   auto* check = app.add_subcommand("check", "validate a case file and print the resolved case");
@@ -73,6 +78,9 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       run_opts.progress = !quiet;
+      // Ctrl-C or a scheduler's SIGTERM: finish the step, write a checkpoint, stop.
+      std::signal(SIGINT, tamp::process::request_stop);
+      std::signal(SIGTERM, tamp::process::request_stop);
       return run_command(case_path, run_opts);
     }
     if (*check) {
@@ -93,6 +101,9 @@ int main(int argc, char** argv) {
           r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z);
       return 0;
     }
+  } catch (const tamp::process::Stopped& e) {
+    fmt::print(stderr, "\n{}\n", e.what());
+    return 128 + e.signal();
   } catch (const tamp::InputError& e) {
     fmt::print(stderr, "{}", e.what());
     return kInputError;

@@ -20,6 +20,14 @@ public:
     problems_.push_back({std::move(file), line, std::move(key), std::move(message)});
   }
   bool ok() const noexcept { return problems_.empty(); }
+  // Problems found in a file that a case-file key points to: each gets that key and a note
+  // saying where the key is, so the message leads back to the case file.
+  void attribute_since(std::size_t first, const std::string& key, const std::string& note) {
+    for (std::size_t k = first; k < problems_.size(); ++k) {
+      if (problems_[k].key.empty()) problems_[k].key = key;
+      problems_[k].message += " (" + note + ")";
+    }
+  }
   const std::vector<Problem>& problems() const noexcept { return problems_; }
   std::string format() const;
 

@@ -3,6 +3,7 @@
 // uniform mapping, so a seed gives the same fill on every compiler and standard library
 // (std::uniform_real_distribution is implementation-defined).
 #include <cstdint>
+#include <vector>
 
 namespace tamp {
 
@@ -25,6 +26,11 @@ public:
   // Uniform in [0, 1) with 53 random bits.
   double uniform() noexcept { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
+
+  std::vector<std::uint64_t> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const std::vector<std::uint64_t>& s) {
+    for (std::size_t k = 0; k < 4 && k < s.size(); ++k) s_[k] = s[k];
+  }
 
 private:
   static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }

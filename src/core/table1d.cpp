@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <string_view>
@@ -23,6 +24,11 @@ bool parse_double(std::string_view s, double& out) {
 } // namespace
 
 Table1D Table1D::read_csv(const std::string& path, Diagnostics& diag) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) { // not a directory, a device or a pipe
+    diag.error(path, 0, "", "cannot open the table file (does it exist? is it a plain file?)");
+    return {};
+  }
   std::ifstream in(path);
   if (!in) {
     diag.error(path, 0, "", "cannot open the table file (does it exist?)");

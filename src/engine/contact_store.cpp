@@ -40,27 +40,32 @@ void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_parti
 }
 
 void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
-  const std::size_t np = pairs.size();
-  std::vector<PairIndex> renamed(np);
-  for (std::size_t k = 0; k < np; ++k) {
+  std::vector<PairIndex> renamed;
+  std::vector<std::uint32_t> source; // index of each kept pair in the old list
+  renamed.reserve(pairs.size());
+  source.reserve(pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
     std::uint32_t a = new_of[pairs[k].i], b = new_of[pairs[k].j];
+    if (a == kRemoved || b == kRemoved) continue;
     if (a > b) {
       std::swap(a, b);
       state[k] = contact::swapped(state[k]);
     }
-    renamed[k] = {a, b};
+    renamed.push_back({a, b});
+    source.push_back(static_cast<std::uint32_t>(k));
   }
-  std::vector<std::uint32_t> order(np);
+  std::vector<std::uint32_t> order(renamed.size());
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t x, std::uint32_t y) { return renamed[x] < renamed[y]; });
+  const std::size_t np = renamed.size();
   std::vector<PairIndex> sorted_pairs(np);
   std::vector<contact::LawState> sorted_state(np);
   std::vector<std::uint8_t> sorted_touching(np);
   for (std::size_t k = 0; k < np; ++k) {
     sorted_pairs[k] = renamed[order[k]];
-    sorted_state[k] = state[order[k]];
-    sorted_touching[k] = touching[order[k]];
+    sorted_state[k] = state[source[order[k]]];
+    sorted_touching[k] = touching[source[order[k]]];
   }
   pairs.swap(sorted_pairs);
   state.swap(sorted_state);

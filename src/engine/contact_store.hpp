@@ -11,6 +11,8 @@
 namespace tamp::engine {
 
 struct ContactStore {
+  static constexpr std::uint32_t kRemoved = 0xffffffffu; // in renumber(): the particle is gone
+
   std::vector<PairIndex> pairs;
   std::vector<contact::LawState> state;
   std::vector<std::uint8_t> touching;
@@ -28,7 +30,8 @@ struct ContactStore {
   // Replaces the candidate list, carrying over the history of pairs present in both lists.
   void rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles);
   // Particles were re-numbered (new_of[old] = new): keeps every pair and its history, in canonical
-  // order again. A pair whose ends swap has its history seen from the other body.
+  // order again. A pair whose ends swap has its history seen from the other body; a pair with a
+  // removed end (kRemoved) is dropped.
   void renumber(const std::vector<std::uint32_t>& new_of);
 };
 

@@ -105,20 +105,47 @@ void World::reorder_particles() {
   for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  std::vector<std::uint32_t> new_of(n);
-  for (std::uint32_t k = 0; k < n; ++k) new_of[order[k]] = k;
+  apply_order(order);
+}
 
+void World::apply_order(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = particles.size(), kept = order.size();
+  std::vector<std::uint32_t> new_of(n, ContactStore::kRemoved);
+  for (std::uint32_t k = 0; k < kept; ++k) new_of[order[k]] = k;
   auto permute = [&](auto& v) {
-    std::remove_reference_t<decltype(v)> out(v.size());
-    for (std::size_t k = 0; k < n; ++k) out[k] = v[order[k]];
+    std::remove_reference_t<decltype(v)> out(kept);
+    for (std::size_t k = 0; k < kept; ++k) out[k] = v[order[k]];
     v.swap(out);
   };
+  auto& p = particles;
   permute(p.x), permute(p.v), permute(p.omega), permute(p.force), permute(p.torque);
   permute(p.radius), permute(p.mass), permute(p.inertia), permute(p.material), permute(p.id);
   for (auto& wc : wall_contacts_) {
     permute(wc.state), permute(wc.touching), permute(wc.force_on_wall), permute(wc.normal_force);
   }
+  if (x_at_build_.size() == n)
+    permute(x_at_build_);
+  else
+    x_at_build_.clear(); // particles were added since the last build: it is rebuilt anyway
   contacts_.renumber(new_of);
+}
+
+std::vector<std::int64_t> World::remove_particles(const std::vector<std::size_t>& slots) {
+  std::vector<std::uint8_t> drop(particles.size(), 0);
+  std::vector<std::int64_t> ids;
+  for (const std::size_t s : slots) {
+    if (!drop[s]) ids.push_back(particles.id[s]);
+    drop[s] = 1;
+  }
+  std::vector<std::uint32_t> order;
+  for (std::uint32_t i = 0; i < particles.size(); ++i)
+    if (!drop[i]) order.push_back(i);
+  apply_order(order);
+  // The per-particle contact lists must be rebuilt, and the forces of the remaining ones too.
+  contacts_.rebuild(contacts_.pairs, particles.size());
+  rebuild_pending_ = true;
+  forces_valid_ = false;
+  return ids;
 }
 
 void World::compute_pair_forces() {
@@ -127,7 +154,8 @@ void World::compute_pair_forces() {
   const std::size_t np = c.size();
   const double dt = settings_.dt;
   std::size_t touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching) if (np >= kParallelMin)
+  double worst = 0.0; // largest overlap / R*, for instability detection
+#pragma omp parallel for schedule(static) reduction(+ : touching) reduction(max : worst) if (np >= kParallelMin)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
     const Vec3 d = p.x[j] - p.x[i];
@@ -160,6 +188,7 @@ void World::compute_pair_forces() {
     kin.r_eff = p.radius[i] * p.radius[j] / rsum;
     kin.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
     kin.dt = dt;
+    worst = std::max(worst, overlap / kin.r_eff);
     const contact::ContactModel& model = this->model(p.material[i], p.material[j]);
     const auto [f, next] = contact::evaluate(model, c.state[k], kin);
     c.state[k] = next;
@@ -176,6 +205,7 @@ void World::compute_pair_forces() {
                                                    p.omega[j], p.inertia[j], dt);
   }
   touching_pairs_ = touching;
+  max_overlap_ratio_ = worst;
 }
 
 void World::compute_wall_forces() {
@@ -186,7 +216,8 @@ void World::compute_wall_forces() {
     const Wall& wall = walls[w];
     WallContacts& wc = wall_contacts_[w];
     const Vec3 v_wall{0.0, 0.0, wall.vz};
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
       if (!g.touching) {
@@ -210,6 +241,7 @@ void World::compute_wall_forces() {
       kin.r_eff = p.radius[i];
       kin.m_eff = p.mass[i];
       kin.dt = dt;
+      worst = std::max(worst, g.overlap / kin.r_eff);
       const contact::ContactModel& model = this->model(p.material[i], wall.material);
       const auto [f, next] = contact::evaluate(model, wc.state[i], kin);
       wc.state[i] = next;
@@ -222,6 +254,7 @@ void World::compute_wall_forces() {
                                                                      f.normal, p.radius[i],
                                                                      p.omega[i], p.inertia[i], dt);
     }
+    max_overlap_ratio_ = std::max(max_overlap_ratio_, worst);
   }
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const WallContacts& wc = wall_contacts_[w];
@@ -282,11 +315,16 @@ void World::step() {
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
   for (auto& w : walls) w.move_to(time_);
   compute_forces();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  double vmax2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += (half / p.mass[i]) * p.force[i];
     p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+    // NaN compares false: !(a <= b) catches it as a runaway.
+    const double v2 = norm2(p.v[i]);
+    vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
   }
+  max_speed2_ = vmax2;
 }
 
 double World::kinetic_energy() const {
@@ -294,6 +332,59 @@ double World::kinetic_energy() const {
   return deterministic_sum<double>(p.size(), [&](std::size_t i) {
     return 0.5 * p.mass[i] * norm2(p.v[i]) + 0.5 * p.inertia[i] * norm2(p.omega[i]);
   });
+}
+
+void World::check_stability(double max_overlap, double max_speed) const {
+  const bool too_fast = !(max_speed2_ <= max_speed * max_speed);
+  const bool too_deep = !(max_overlap_ratio_ <= max_overlap);
+  if (!too_fast && !too_deep) return;
+  const auto& p = particles;
+  std::string what;
+  std::size_t culprit = 0;
+  if (too_fast) {
+    double worst = -1.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double v2 = norm2(p.v[i]);
+      if (!(v2 <= worst)) worst = v2, culprit = i;
+      if (std::isnan(v2)) break;
+    }
+    what = fmt::format("particle {} moves at {:.3g} m/s (limit simulation.max_speed = {:g} m/s) at "
+                       "x = ({:.4g}, {:.4g}, {:.4g}) m",
+                       p.id[culprit], std::sqrt(norm2(p.v[culprit])), max_speed, p.x[culprit].x,
+                       p.x[culprit].y, p.x[culprit].z);
+  }
+  double crit = 0.0;
+  if (too_deep) {
+    double worst = -1.0;
+    std::size_t worst_pair = contacts_.size();
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+      if (!contacts_.touching[k]) continue;
+      const auto [i, j] = contacts_.pairs[k];
+      const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      const double ratio = (p.radius[i] + p.radius[j] - norm(p.x[j] - p.x[i])) / r_eff;
+      if (ratio > worst) worst = ratio, worst_pair = k;
+    }
+    if (worst_pair < contacts_.size()) {
+      const auto [i, j] = contacts_.pairs[worst_pair];
+      const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      crit = model(p.material[i], p.material[j]).critical_dt(m_eff, r_eff, worst * r_eff);
+      what += fmt::format("{}the contact of particles {} and {} (law {}) overlaps {:.3g} R* (limit "
+                          "simulation.max_overlap = {:g} R*)",
+                          what.empty() ? "" : "; ", p.id[i], p.id[j],
+                          contact::HertzMindlin::kKeyword, worst, max_overlap);
+      culprit = i;
+    } else {
+      what += fmt::format("{}a particle overlaps a wall by {:.3g} R* (limit {:g})",
+                          what.empty() ? "" : "; ", max_overlap_ratio_, max_overlap);
+    }
+  }
+  throw RunError(fmt::format(
+      "instability at t = {:.6g} s (step {}): {}. Likely causes: the time step {:g} s is too large "
+      "for the contact stiffness{}, mass scaling is too high, or the punch load is beyond the "
+      "law's range. Lower simulation.time_step (or use \"auto\").",
+      time_, steps_, what, settings_.dt,
+      crit > 0 ? fmt::format(" (critical step at this overlap: {:.3g} s)", crit) : ""));
 }
 
 } // namespace tamp::engine

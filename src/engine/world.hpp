@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "contact/contact_model.hpp"
+#include "core/binary_stream.hpp"
 #include "engine/contact_store.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/wall.hpp"
@@ -36,6 +37,9 @@ public:
   void add_wall(Wall w);
   void add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                     std::uint16_t material);
+  // Removes particles (by slot) with their contacts; returns their ids. Only for cases that allow
+  // lost particles explicitly: tamp never deletes a particle on its own.
+  std::vector<std::int64_t> remove_particles(const std::vector<std::size_t>& slots);
 
   // One velocity-Verlet step (translation and rotation).
   void step();
@@ -62,9 +66,22 @@ public:
 
   double kinetic_energy() const;
 
+  // Throws RunError naming the particle or contact, the law, the time and a likely cause if the
+  // last step made a particle faster than max_speed [m/s] (or NaN) or an overlap deeper than
+  // max_overlap x R*.
+  void check_stability(double max_overlap, double max_speed) const;
+
+  // Everything needed to continue the run bit for bit (engine/world_checkpoint.cpp). load()
+  // expects a world built from the same case (same walls and laws).
+  void save(BinaryWriter& out) const;
+  void load(BinaryReader& in);
+
 private:
   void rebuild_neighbours();
   void reorder_particles();
+  // Re-numbers particles: slot k takes the particle of old slot order[k]; slots not listed are
+  // removed.
+  void apply_order(const std::vector<std::uint32_t>& order);
   bool needs_rebuild() const;
   void compute_pair_forces();
   void compute_wall_forces();
@@ -83,6 +100,8 @@ private:
   std::int64_t steps_ = 0;
   std::int64_t rebuilds_ = 0;
   std::size_t touching_pairs_ = 0;
+  double max_overlap_ratio_ = 0.0; // of the last force evaluation
+  double max_speed2_ = 0.0;        // of the last step
 };
 
 } // namespace tamp::engine

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/binary_stream.hpp"
 #include "io/packing_file.hpp"
 #include "io/table_reader.hpp"
 
@@ -128,8 +129,13 @@ private:
       p.packing_file = resolve_path(*file);
       if (!std::filesystem::exists(p.packing_file))
         r.error("packing_file", fmt::format("file '{}' does not exist", p.packing_file));
-      else
+      else {
+        const std::size_t first = diag_.problems().size();
         p.packing = read_packing(p.packing_file, diag_);
+        diag_.attribute_since(first, "powder.packing_file",
+                              fmt::format("the file of powder.packing_file, {}:{}", file_,
+                                          r.line_of("packing_file")));
+      }
       const double rho =
           model_.materials.empty() ? 0.0 : model_.materials[p.material].elastic.density;
       for (const auto& q : p.packing)
@@ -315,7 +321,11 @@ private:
             r.quantity("velocity", Dimension::velocity, Need::optional, Bounds::positive());
         if (const auto prof = r.string("profile", Need::optional)) {
           p.profile = resolve_path(*prof);
+          const std::size_t first = diag_.problems().size();
           p.profile_table = Table1D::read_csv(p.profile, diag_);
+          diag_.attribute_since(
+              first, path + ".profile",
+              fmt::format("the file of {}.profile, {}:{}", path, file_, r.line_of("profile")));
         }
         if (p.velocity && !p.profile.empty())
           r.error("profile", "give either 'velocity' or 'profile', not both");
@@ -419,6 +429,12 @@ private:
       o.snapshot_every =
           r.quantity("snapshot_every", Dimension::time, Need::optional, Bounds::non_negative())
               .value_or(0.0);
+      o.checkpoint_every =
+          r.quantity("checkpoint_every", Dimension::time, Need::optional, Bounds::non_negative())
+              .value_or(o.checkpoint_every);
+      o.checkpoint_wall_interval = r.quantity("checkpoint_wall_interval", Dimension::time,
+                                              Need::optional, Bounds::non_negative())
+                                       .value_or(o.checkpoint_wall_interval);
       r.finish();
     }
   }
@@ -465,6 +481,13 @@ private:
       }
       s.skin =
           r.quantity("skin", Dimension::length, Need::optional, Bounds::positive()).value_or(0.0);
+      s.unsafe_time_step = r.boolean("unsafe_time_step", Need::optional).value_or(false);
+      s.allow_lost_particles = r.boolean("allow_lost_particles", Need::optional).value_or(false);
+      s.max_overlap = r.quantity("max_overlap", Dimension::dimensionless, Need::optional,
+                                 Bounds{0.0, 2.0, true, false})
+                          .value_or(s.max_overlap);
+      s.max_speed = r.quantity("max_speed", Dimension::velocity, Need::optional, Bounds::positive())
+                        .value_or(s.max_speed);
       r.finish();
     }
     if (!diag_.ok()) return;
@@ -486,12 +509,17 @@ private:
     if (dt) {
       s.dt = *dt;
       s.dt_auto = false;
-      if (s.dt > t_r || s.dt > 0.5 * dt_crit)
-        diag_.error(
-            file_, dt_line, "simulation.time_step",
-            fmt::format("time step {:g} s is above the stability limit {:g} s (Rayleigh time "
-                        "{:g} s; half the critical step 2 sqrt(m*/k) {:g} s at overlap {:g} R*)",
-                        s.dt, std::min(t_r, 0.5 * dt_crit), t_r, 0.5 * dt_crit, kReferenceOverlap));
+      if (s.dt > t_r || s.dt > 0.5 * dt_crit) {
+        const std::string why = fmt::format(
+            "time step {:g} s is above the stability limit {:g} s (Rayleigh time {:g} s; half the "
+            "critical step 2 sqrt(m*/k) {:g} s at overlap {:g} R*)",
+            s.dt, std::min(t_r, 0.5 * dt_crit), t_r, 0.5 * dt_crit, kReferenceOverlap);
+        if (s.unsafe_time_step)
+          model_.warnings.push_back(why + ": accepted because simulation.unsafe_time_step = true");
+        else
+          diag_.error(file_, dt_line, "simulation.time_step",
+                      why + " (set simulation.unsafe_time_step = true to run anyway)");
+      }
     } else {
       s.dt = std::min(s.rayleigh_fraction * t_r, 0.2 * dt_crit);
     }
@@ -542,7 +570,9 @@ Model load_case(const std::string& path) {
     d.error(path, 0, "", "the case file is empty");
     throw InputError(d);
   }
-  return parse_case(text, path, std::filesystem::path(path).parent_path().string());
+  Model m = parse_case(text, path, std::filesystem::path(path).parent_path().string());
+  m.source_hash = fnv1a(text.data(), text.size());
+  return m;
 }
 
 double particle_mass(const Model& model) {
@@ -568,8 +598,11 @@ std::string describe(const Model& m) {
                                           s.rayleigh_fraction)
                             : "given",
                   s.threads == 0 ? std::string("0  # all available") : std::to_string(s.threads));
-  o += fmt::format("gravity = [{:g}, {:g}, {:g}]\nskin = {:.6g}\n\n", s.gravity.x, s.gravity.y,
+  o += fmt::format("gravity = [{:g}, {:g}, {:g}]\nskin = {:.6g}\n", s.gravity.x, s.gravity.y,
                    s.gravity.z, s.skin);
+  o += fmt::format("unsafe_time_step = {}\nmax_overlap = {:g}  # of R*\nmax_speed = {:g}\n"
+                   "allow_lost_particles = {}\n\n",
+                   s.unsafe_time_step, s.max_overlap, s.max_speed, s.allow_lost_particles);
   for (const auto& mat : m.materials)
     o += fmt::format(
         "[materials.{}]\ndensity = {:g}\nyoungs_modulus = {:g}\npoisson_ratio = {:g}\n\n", mat.name,
@@ -633,8 +666,10 @@ std::string describe(const Model& m) {
         st.spec);
     o += "\n";
   }
-  o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n", m.output.dir,
-                   m.output.every, m.output.snapshot_every);
+  o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n"
+                   "checkpoint_every = {:g}\ncheckpoint_wall_interval = {:g}\n",
+                   m.output.dir, m.output.every, m.output.snapshot_every, m.output.checkpoint_every,
+                   m.output.checkpoint_wall_interval);
   return o;
 }
 

@@ -90,8 +90,10 @@ struct Stage {
 
 struct Output {
   std::string dir;
-  double every = 0.0;          // time-series interval [s]
-  double snapshot_every = 0.0; // particle snapshot interval [s]; 0: at the end of each stage only
+  double every = 0.0;            // time-series interval [s]
+  double snapshot_every = 0.0;   // particle snapshot interval [s]; 0: at the end of each stage only
+  double checkpoint_every = 0.0; // simulated-time interval of checkpoints [s]; 0: off
+  double checkpoint_wall_interval = 600.0; // wall-clock interval of checkpoints [s]; 0: off
 };
 
 struct Simulation {
@@ -101,11 +103,17 @@ struct Simulation {
   double rayleigh_fraction = 0.2;
   int threads = 0; // 0: all available
   Vec3 gravity{0.0, 0.0, -9.81};
-  double skin = 0.0; // [m]
+  double skin = 0.0;             // [m]
+  bool unsafe_time_step = false; // accept a time step above the stability limit (with a warning)
+  double max_overlap = 0.5;      // instability: an overlap above this fraction of R* [-]
+  double max_speed = 50.0;       // instability: a particle faster than this [m/s]
+  bool allow_lost_particles = false; // remove (and report) particles that leave the die
 };
 
 struct Model {
-  std::string source; // the case file
+  std::string source;                // the case file
+  std::uint64_t source_hash = 0;     // of the case file's text: a checkpoint belongs to one case
+  std::vector<std::string> warnings; // accepted but questionable settings
   Simulation simulation;
   std::vector<Material> materials;
   std::vector<ContactPair> pairs;

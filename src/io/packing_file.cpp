@@ -1,6 +1,7 @@
 #include "io/packing_file.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
@@ -8,6 +9,11 @@
 namespace tamp::io {
 
 std::vector<PackedParticle> read_packing(const std::string& path, Diagnostics& diag) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    diag.error(path, 0, "", "the packing file is not a plain file");
+    return {};
+  }
   std::ifstream in(path);
   if (!in) {
     diag.error(path, 0, "", "cannot open the packing file");

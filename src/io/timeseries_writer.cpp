@@ -1,12 +1,25 @@
 #include "io/timeseries_writer.hpp"
 
+#include <filesystem>
 #include <fmt/format.h>
 
 #include "core/diagnostics.hpp"
 
 namespace tamp::io {
 
-TimeseriesWriter::TimeseriesWriter(const std::string& path) : out_(path) {
+TimeseriesWriter::TimeseriesWriter(const std::string& path, std::uint64_t resume_bytes) {
+  if (resume_bytes > 0) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path) || std::filesystem::file_size(path) < resume_bytes)
+      throw RunError(
+          fmt::format("'{}' is shorter than its checkpoint says: it cannot be resumed", path));
+    std::filesystem::resize_file(path, resume_bytes, ec);
+    if (ec) throw RunError(fmt::format("cannot resume '{}': {}", path, ec.message()));
+    out_.open(path, std::ios::app);
+    if (!out_) throw RunError(fmt::format("cannot write '{}'", path));
+    return;
+  }
+  out_.open(path, std::ios::trunc);
   if (!out_) throw RunError(fmt::format("cannot write '{}'", path));
   out_ << "time_s,stage,upper_punch_z_m,upper_punch_force_N,lower_punch_z_m,lower_punch_force_N,"
           "upper_punch_pressure_Pa,lower_punch_pressure_Pa,mean_punch_pressure_Pa,"

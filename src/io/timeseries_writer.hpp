@@ -9,8 +9,11 @@ namespace tamp::io {
 
 class TimeseriesWriter {
 public:
-  explicit TimeseriesWriter(const std::string& path);
+  // resume_bytes = 0: a new file with its header. Otherwise the file is cut back to that many bytes
+  // (the rows a checkpoint knows of) and continued.
+  TimeseriesWriter(const std::string& path, std::uint64_t resume_bytes);
   void write(const analysis::Measurements& m, const std::string& stage);
+  std::uint64_t bytes() { return static_cast<std::uint64_t>(out_.tellp()); }
 
 private:
   std::ofstream out_;

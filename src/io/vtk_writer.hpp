@@ -12,7 +12,12 @@ void write_particles_vtp(const std::string& path, const engine::ParticleStore& p
 
 class PvdSeries {
 public:
+  PvdSeries() = default;
   explicit PvdSeries(std::string path) : path_(std::move(path)) {}
+  void set_path(std::string path) { path_ = std::move(path); }
+  // Records an entry without writing (restoring a series from a checkpoint).
+  void add_entry(double time, std::string file) { entries_.emplace_back(time, std::move(file)); }
+  const std::vector<std::pair<double, std::string>>& entries() const noexcept { return entries_; }
   // Records a snapshot file (a name relative to the .pvd) and rewrites the .pvd, so it is valid
   // after every snapshot.
   void add(double time, const std::string& file);

@@ -1,12 +1,19 @@
 #include "process/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
+#include <fstream>
+#include <memory>
 #include <omp.h>
+#include <optional>
+#include <sstream>
 
 #include "core/diagnostics.hpp"
 #include "io/progress.hpp"
@@ -18,6 +25,16 @@
 namespace tamp::process {
 
 namespace fs = std::filesystem;
+
+namespace {
+volatile std::sig_atomic_t g_stop_signal = 0;
+constexpr std::uint64_t kCheckpointMagic = 0x54504b4350414d54ULL; // "TAMPCKPT"
+constexpr std::uint32_t kCheckpointVersion = 1;
+} // namespace
+
+void request_stop(int signal) noexcept {
+  g_stop_signal = signal;
+}
 
 engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   engine::EngineSettings settings;
@@ -68,126 +85,359 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
 
 namespace {
 
-void check_containment(const engine::World& w, const analysis::DieWalls& die) {
+// Slots of the particles outside the die (or with a non-finite position).
+std::vector<std::size_t> escaped_particles(const engine::World& w, const analysis::DieWalls& die) {
   const auto& p = w.particles;
   const double lower = w.walls[die.lower].point.z, upper = w.walls[die.upper].point.z;
+  std::vector<std::size_t> out;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double rho = std::hypot(p.x[i].x, p.x[i].y);
-    const bool escaped = rho > die.radius + p.radius[i] || p.x[i].z < lower - p.radius[i] ||
-                         p.x[i].z > upper + p.radius[i] || !std::isfinite(p.x[i].z);
-    if (escaped)
-      throw RunError(fmt::format(
-          "particle {} left the die at t = {:.6g} s (x = {:.4g}, {:.4g}, {:.4g} m; die radius "
-          "{:.4g} m, "
-          "punches at {:.4g} and {:.4g} m). Likely causes: a time step too large for the contact "
-          "stiffness, or a punch moving so fast that particles pass through it",
-          p.id[i], w.time(), p.x[i].x, p.x[i].y, p.x[i].z, die.radius, lower, upper));
+    const bool inside = rho <= die.radius + p.radius[i] && p.x[i].z >= lower - p.radius[i] &&
+                        p.x[i].z <= upper + p.radius[i];
+    if (!inside) out.push_back(i); // NaN positions compare false: caught here too
   }
+  return out;
 }
 
-void prepare_output_dir(const std::string& dir, bool force) {
-  if (fs::exists(dir) && !fs::is_empty(dir)) {
-    if (!force)
-      throw RunError(
-          fmt::format("output directory '{}' already exists and is not empty: use --force "
-                      "to overwrite it, or choose another with --output",
-                      dir));
-    for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
-  }
-  fs::create_directories(dir);
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
+
+// One run of a case: the world, the current stage, and every output cursor. All of it goes into a
+// checkpoint, so that a resumed run writes exactly what an uninterrupted one would have.
+class Runner {
+public:
+  Runner(const io::Model& model, const RunOptions& options)
+      : model_(model), options_(options), world_(build_world(model, die_)),
+        rng_(model.simulation.seed), ctx_{world_, model_, die_, rng_, 0.0, summary_.warnings},
+        progress_(options.progress) {
+    summary_.out_dir = options.out_dir.empty() ? model.output.dir : options.out_dir;
+    out_ = fs::path(summary_.out_dir);
+    for (const auto& w : model.warnings) summary_.warnings.push_back(w);
+    pvd_.set_path((out_ / "particles.pvd").string());
+  }
+
+  RunSummary run() {
+    if (options_.resume)
+      resume();
+    else
+      start_fresh();
+    g_stop_signal = 0;
+    last_checkpoint_wall_ = std::chrono::steady_clock::now();
+    session_start_ = last_checkpoint_wall_;
+    try {
+      run_stages();
+    } catch (const RunError&) {
+      // Keep what led to the failure for inspection: a snapshot and a checkpoint.
+      io::write_particles_vtp((out_ / "particles_failed.vtp").string(), world_.particles);
+      write_checkpoint(out_ / "checkpoint_failed.bin");
+      throw;
+    }
+    finish();
+    return summary_;
+  }
+
+private:
+  void start_fresh() {
+    if (fs::exists(out_) && !fs::is_empty(out_)) {
+      if (!options_.force)
+        throw RunError(fmt::format("output directory '{}' already exists and is not empty: use "
+                                   "--force to overwrite it, --resume to continue it, or choose "
+                                   "another with --output",
+                                   out_.string()));
+      for (const auto& entry : fs::directory_iterator(out_)) fs::remove_all(entry.path());
+    }
+    fs::create_directories(out_);
+    series_.emplace((out_ / "timeseries.csv").string(), 0);
+    stage_index_ = 0;
+    begin_stage();
+  }
+
+  void resume() {
+    const fs::path file = out_ / "checkpoint.bin";
+    if (!fs::exists(file))
+      throw RunError(fmt::format("--resume: no checkpoint in '{}' (is it the output directory of "
+                                 "this case?)",
+                                 out_.string()));
+    const std::string raw = slurp(file);
+    if (raw.size() < 8) throw RunError(file.string() + ": the checkpoint is truncated or damaged");
+    const std::string payload = raw.substr(0, raw.size() - 8);
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, raw.data() + payload.size(), 8);
+    if (fnv1a(payload.data(), payload.size()) != stored)
+      throw RunError(file.string() + ": the checkpoint is damaged (checksum mismatch)");
+    BinaryReader in(payload, file.string());
+    if (in.get<std::uint64_t>() != kCheckpointMagic ||
+        in.get<std::uint32_t>() != kCheckpointVersion)
+      throw RunError(file.string() + ": not a tamp checkpoint of this version");
+    if (in.get<std::uint64_t>() != model_.source_hash)
+      throw RunError(fmt::format("{}: the case file {} changed since the checkpoint was written; "
+                                 "resume with the case as it was, or start anew with --force",
+                                 file.string(), model_.source));
+    world_.load(in);
+    std::vector<std::uint64_t> rng_state;
+    in.get_vector(rng_state);
+    rng_.set_state(rng_state);
+    in.get(stage_index_);
+    in.get(ctx_.stage_start);
+    in.get(stage_steps_before_);
+    stage_ = make_stage(model_.stages[stage_index_]);
+    stage_->load(in);
+    in.get(next_row_), in.get(next_snapshot_), in.get(snapshot_index_), in.get(min_gap_);
+    in.get(solid_), in.get(last_);
+    const auto series_bytes = in.get<std::uint64_t>();
+    const auto pvd_count = in.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < pvd_count; ++k) {
+      const double t = in.get<double>();
+      pvd_.add_entry(t, in.get_string());
+    }
+    in.get(summary_.peak_pressure), in.get(summary_.peak_force),
+        in.get(summary_.max_relative_density);
+    in.get(wall_clock_before_);
+    in.get(summary_.lost_particles);
+    const auto n_stages = in.get<std::uint64_t>();
+    summary_.stages.clear();
+    for (std::uint64_t k = 0; k < n_stages; ++k) {
+      StageRecord r;
+      r.name = in.get_string();
+      r.ended_by = in.get_string();
+      in.get(r.start), in.get(r.end), in.get(r.steps);
+      summary_.stages.push_back(r);
+    }
+    const auto n_warnings = in.get<std::uint64_t>();
+    summary_.warnings.clear();
+    for (std::uint64_t k = 0; k < n_warnings; ++k) summary_.warnings.push_back(in.get_string());
+    if (!in.at_end()) throw RunError(file.string() + ": the checkpoint has trailing data");
+    // Rows written after the checkpoint would be written again: cut the series back.
+    series_.emplace((out_ / "timeseries.csv").string(), series_bytes);
+    last_checkpoint_time_ = world_.time();
+    progress_.start_stage(model_.stages[stage_index_].name, stage_index_ + 1, model_.stages.size());
+  }
+
+  void write_checkpoint(const fs::path& file) {
+    BinaryWriter out;
+    out.put(kCheckpointMagic);
+    out.put(kCheckpointVersion);
+    out.put(model_.source_hash);
+    world_.save(out);
+    out.put_vector(rng_.state());
+    out.put(stage_index_);
+    out.put(ctx_.stage_start);
+    out.put(stage_steps_before_);
+    stage_->save(out);
+    out.put(next_row_), out.put(next_snapshot_), out.put(snapshot_index_), out.put(min_gap_);
+    out.put(solid_), out.put(last_);
+    out.put<std::uint64_t>(series_->bytes());
+    out.put<std::uint64_t>(pvd_.entries().size());
+    for (const auto& [t, f] : pvd_.entries()) {
+      out.put(t);
+      out.put_string(f);
+    }
+    out.put(summary_.peak_pressure), out.put(summary_.peak_force),
+        out.put(summary_.max_relative_density);
+    out.put(wall_clock_before_ + session_seconds());
+    out.put(summary_.lost_particles);
+    out.put<std::uint64_t>(summary_.stages.size());
+    for (const auto& r : summary_.stages) {
+      out.put_string(r.name);
+      out.put_string(r.ended_by);
+      out.put(r.start), out.put(r.end), out.put(r.steps);
+    }
+    out.put<std::uint64_t>(summary_.warnings.size());
+    for (const auto& w : summary_.warnings) out.put_string(w);
+    const std::uint64_t sum = fnv1a(out.data().data(), out.data().size());
+    // Written beside the old one and renamed over it: a crash while writing leaves the previous
+    // checkpoint intact.
+    const fs::path tmp = file.string() + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      f.write(out.data().data(), static_cast<std::streamsize>(out.data().size()));
+      f.write(reinterpret_cast<const char*>(&sum), sizeof(sum));
+      f.flush();
+      if (!f) throw RunError(fmt::format("cannot write the checkpoint '{}'", tmp.string()));
+    }
+    fs::rename(tmp, file);
+  }
+
+  double session_seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
+  }
+
+  void begin_stage() {
+    const io::Stage& spec = model_.stages[stage_index_];
+    stage_ = make_stage(spec);
+    ctx_.stage_start = world_.time();
+    progress_.start_stage(spec.name, stage_index_ + 1, model_.stages.size());
+    stage_->begin(ctx_);
+    solid_ = analysis::solid_volume(world_.particles);
+    world_.ensure_forces();
+    stage_steps_before_ = world_.steps();
+    if (stage_index_ == 0) {
+      row();
+      next_row_ = world_.time() + model_.output.every;
+      next_snapshot_ = model_.output.snapshot_every;
+    }
+  }
+
+  void row() {
+    last_ = analysis::measure(world_, die_, solid_);
+    series_->write(last_, model_.stages[stage_index_].name);
+    summary_.max_relative_density = std::max(summary_.max_relative_density, last_.relative_density);
+    check_containment();
+  }
+
+  // A particle outside the die is an error, unless the case allows lost particles: then it is
+  // removed and reported, never silently.
+  void check_containment() {
+    const auto escaped = escaped_particles(world_, die_);
+    if (escaped.empty()) return;
+    const auto& p = world_.particles;
+    const engine::Wall& lower = world_.walls[die_.lower];
+    const engine::Wall& upper = world_.walls[die_.upper];
+    if (!model_.simulation.allow_lost_particles) {
+      const std::size_t i = escaped.front();
+      throw RunError(fmt::format(
+          "particle {} left the die at t = {:.6g} s (x = {:.4g}, {:.4g}, {:.4g} m; die radius "
+          "{:.4g} m, punches at {:.4g} and {:.4g} m){}. Likely causes: a time step too large for "
+          "the contact stiffness, or a punch moving so fast that particles pass through it. "
+          "(simulation.allow_lost_particles = true removes such particles instead.)",
+          p.id[i], world_.time(), p.x[i].x, p.x[i].y, p.x[i].z, die_.radius, lower.point.z,
+          upper.point.z,
+          escaped.size() > 1 ? fmt::format(", and {} more", escaped.size() - 1) : ""));
+    }
+    const auto ids = world_.remove_particles(escaped);
+    std::string list;
+    for (std::size_t k = 0; k < ids.size() && k < 10; ++k)
+      list += fmt::format("{}{}", k ? ", " : "", ids[k]);
+    summary_.warnings.push_back(fmt::format("{} particle(s) left the die at t = {:.6g} s and were "
+                                            "removed (allow_lost_particles): ids {}{}",
+                                            ids.size(), world_.time(), list,
+                                            ids.size() > 10 ? ", ..." : ""));
+    summary_.lost_particles += ids.size();
+    solid_ = analysis::solid_volume(world_.particles);
+    world_.ensure_forces();
+  }
+
+  void snapshot() {
+    const std::string name = fmt::format("particles_{:04}.vtp", snapshot_index_++);
+    io::write_particles_vtp((out_ / name).string(), world_.particles);
+    pvd_.add(world_.time(), name);
+  }
+
+  void run_stages() {
+    const auto& sim = model_.simulation;
+    const double tol = 1e-6 * world_.dt();
+    while (stage_index_ < model_.stages.size()) {
+      const engine::Wall& upper = world_.walls[die_.upper];
+      const engine::Wall& lower = world_.walls[die_.lower];
+      while (!stage_->done(ctx_)) {
+        world_.step();
+        world_.check_stability(sim.max_overlap, sim.max_speed);
+        const double pressure = upper.force.z / die_.punch_area();
+        if (pressure > summary_.peak_pressure)
+          summary_.peak_pressure = pressure, summary_.peak_force = upper.force.z;
+        if (upper.contacts > 0) min_gap_ = std::min(min_gap_, upper.point.z - lower.point.z);
+        if (world_.time() >= next_row_ - tol) {
+          row();
+          while (next_row_ <= world_.time() + tol) next_row_ += model_.output.every;
+        }
+        if (model_.output.snapshot_every > 0 && world_.time() >= next_snapshot_ - tol) {
+          snapshot();
+          while (next_snapshot_ <= world_.time() + tol)
+            next_snapshot_ += model_.output.snapshot_every;
+        }
+        progress_.update(world_.time(), stage_->progress(ctx_));
+        maybe_checkpoint();
+      }
+      row();
+      snapshot();
+      progress_.end_stage(world_.time());
+      const io::Stage& spec = model_.stages[stage_index_];
+      summary_.stages.push_back({spec.name, stage_->ended_by(), ctx_.stage_start, world_.time(),
+                                 world_.steps() - stage_steps_before_});
+      if (++stage_index_ < model_.stages.size()) begin_stage();
+    }
+  }
+
+  void maybe_checkpoint() {
+    const auto& o = model_.output;
+    bool due = false;
+    if (o.checkpoint_every > 0 && world_.time() >= next_checkpoint_time()) due = true;
+    const auto now = std::chrono::steady_clock::now();
+    if (o.checkpoint_wall_interval > 0 &&
+        std::chrono::duration<double>(now - last_checkpoint_wall_).count() >=
+            o.checkpoint_wall_interval)
+      due = true;
+    const int signal = g_stop_signal;
+    if (!due && signal == 0) return;
+    write_checkpoint(out_ / "checkpoint.bin");
+    last_checkpoint_wall_ = now;
+    last_checkpoint_time_ = world_.time();
+    if (signal != 0)
+      throw Stopped(fmt::format("stopped by signal {} at t = {:.6g} s; the checkpoint is written: "
+                                "continue with 'tamp run {} --resume --output {}'",
+                                signal, world_.time(), model_.source, out_.string()),
+                    signal);
+  }
+
+  double next_checkpoint_time() const {
+    const double every = model_.output.checkpoint_every;
+    return (std::floor(last_checkpoint_time_ / every + 1e-9) + 1.0) * every;
+  }
+
+  void finish() {
+    summary_.wall_clock = wall_clock_before_ + session_seconds();
+    summary_.particles = world_.particles.size();
+    summary_.total_mass = 0.0;
+    for (const double m : world_.particles.mass) summary_.total_mass += m;
+    summary_.steps = world_.steps();
+    summary_.particle_steps_per_second =
+        summary_.wall_clock > 0 ? static_cast<double>(summary_.particles) *
+                                      static_cast<double>(summary_.steps) / summary_.wall_clock
+                                : 0.0;
+    summary_.final_relative_density = last_.relative_density;
+    summary_.final_bed_height = last_.bed_height;
+    if (std::isfinite(min_gap_)) {
+      summary_.min_bed_height = min_gap_;
+      summary_.axial_elastic_recovery = (last_.bed_height - min_gap_) / min_gap_;
+    }
+    write_summary((out_ / "summary.json").string(), model_, summary_);
+    // A finished run needs no checkpoint; a stale one would resume into a finished run.
+    fs::remove(out_ / "checkpoint.bin");
+  }
+
+  const io::Model& model_;
+  RunOptions options_;
+  RunSummary summary_;
+  fs::path out_;
+  analysis::DieWalls die_;
+  engine::World world_;
+  Rng rng_;
+  StageContext ctx_;
+  io::Progress progress_;
+  std::optional<io::TimeseriesWriter> series_;
+  io::PvdSeries pvd_;
+  std::unique_ptr<Stage> stage_;
+  std::size_t stage_index_ = 0;
+  std::int64_t stage_steps_before_ = 0;
+  double next_row_ = 0.0, next_snapshot_ = 0.0, solid_ = 0.0;
+  double min_gap_ = std::numeric_limits<double>::infinity();
+  int snapshot_index_ = 0;
+  analysis::Measurements last_;
+  double wall_clock_before_ = 0.0, last_checkpoint_time_ = 0.0;
+  std::chrono::steady_clock::time_point session_start_, last_checkpoint_wall_;
+};
 
 } // namespace
 
 RunSummary run_case(const io::Model& model, const RunOptions& options) {
   const int threads = options.threads > 0 ? options.threads : model.simulation.threads;
   if (threads > 0) omp_set_num_threads(threads);
-  RunSummary summary;
-  summary.out_dir = options.out_dir.empty() ? model.output.dir : options.out_dir;
-  prepare_output_dir(summary.out_dir, options.force);
-  const fs::path out(summary.out_dir);
-
-  analysis::DieWalls die;
-  engine::World world = build_world(model, die);
-  Rng rng(model.simulation.seed);
-  StageContext ctx{world, model, die, rng, 0.0, summary.warnings};
-
-  io::TimeseriesWriter series((out / "timeseries.csv").string());
-  io::PvdSeries pvd((out / "particles.pvd").string());
-  int snapshot_index = 0;
-  auto snapshot = [&]() {
-    const std::string name = fmt::format("particles_{:04}.vtp", snapshot_index++);
-    io::write_particles_vtp((out / name).string(), world.particles);
-    pvd.add(world.time(), name);
-  };
-
-  double solid = 0.0;
-  io::Progress progress(options.progress);
-  const auto t0 = std::chrono::steady_clock::now();
-  double next_row = 0.0, next_snapshot = model.output.snapshot_every;
-  double min_gap = std::numeric_limits<double>::infinity();
-  analysis::Measurements last;
-  auto row = [&](const std::string& stage) {
-    last = analysis::measure(world, die, solid);
-    series.write(last, stage);
-    summary.max_relative_density = std::max(summary.max_relative_density, last.relative_density);
-    check_containment(world, die);
-  };
-
-  for (std::size_t s = 0; s < model.stages.size(); ++s) {
-    const io::Stage& spec = model.stages[s];
-    auto stage = make_stage(spec);
-    ctx.stage_start = world.time();
-    progress.start_stage(spec.name, s + 1, model.stages.size());
-    stage->begin(ctx);
-    solid = analysis::solid_volume(world.particles);
-    world.ensure_forces();
-    const std::int64_t steps_before = world.steps();
-    if (s == 0) {
-      row(spec.name);
-      next_row = world.time() + model.output.every;
-    }
-    const engine::Wall& upper = world.walls[die.upper];
-    const engine::Wall& lower = world.walls[die.lower];
-    while (!stage->done(ctx)) {
-      world.step();
-      const double pressure = upper.force.z / die.punch_area();
-      if (pressure > summary.peak_pressure)
-        summary.peak_pressure = pressure, summary.peak_force = upper.force.z;
-      if (upper.contacts > 0) min_gap = std::min(min_gap, upper.point.z - lower.point.z);
-      if (world.time() >= next_row - 1e-6 * world.dt()) {
-        row(spec.name);
-        while (next_row <= world.time() + 1e-6 * world.dt()) next_row += model.output.every;
-      }
-      if (model.output.snapshot_every > 0 && world.time() >= next_snapshot - 1e-6 * world.dt()) {
-        snapshot();
-        while (next_snapshot <= world.time() + 1e-6 * world.dt())
-          next_snapshot += model.output.snapshot_every;
-      }
-      progress.update(world.time(), stage->progress(ctx));
-    }
-    row(spec.name);
-    snapshot();
-    progress.end_stage(world.time());
-    summary.stages.push_back({spec.name, stage->ended_by(), ctx.stage_start, world.time(),
-                              world.steps() - steps_before});
-  }
-  summary.wall_clock = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary.particles = world.particles.size();
-  for (const double m : world.particles.mass) summary.total_mass += m;
-  summary.steps = world.steps();
-  summary.particle_steps_per_second =
-      summary.wall_clock > 0 ? static_cast<double>(summary.particles) *
-                                   static_cast<double>(summary.steps) / summary.wall_clock
-                             : 0.0;
-  summary.final_relative_density = last.relative_density;
-  summary.final_bed_height = last.bed_height;
-  if (std::isfinite(min_gap)) {
-    summary.min_bed_height = min_gap;
-    summary.axial_elastic_recovery = (last.bed_height - min_gap) / min_gap;
-  }
-  write_summary((out / "summary.json").string(), model, summary);
-  return summary;
+  Runner runner(model, options);
+  return runner.run();
 }
 
 } // namespace tamp::process

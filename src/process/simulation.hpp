@@ -1,6 +1,7 @@
 #pragma once
 // Runs a resolved case: builds the world (die, punches, laws), runs the stages in order, and
 // writes the outputs (time series, snapshots, summary).
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ struct RunOptions {
   bool force = false;   // overwrite an existing output directory
   bool progress = true; // progress line on stderr
   int threads = 0;      // 0: the case's setting
+  bool resume = false;  // continue from the checkpoint in the output directory
 };
 
 struct StageRecord {
@@ -26,6 +28,7 @@ struct StageRecord {
 struct RunSummary {
   std::string out_dir;
   std::size_t particles = 0;
+  std::size_t lost_particles = 0; // removed because they left the die (allow_lost_particles)
   double total_mass = 0.0;
   std::int64_t steps = 0;
   double wall_clock = 0.0;
@@ -43,5 +46,19 @@ struct RunSummary {
 engine::World build_world(const io::Model& model, analysis::DieWalls& die);
 
 RunSummary run_case(const io::Model& model, const RunOptions& options);
+
+// Asks a running case to stop after the current step, writing a checkpoint first (for SIGINT and
+// SIGTERM handlers: async-signal-safe).
+void request_stop(int signal) noexcept;
+
+// Thrown by run_case after a requested stop, once the checkpoint is written.
+class Stopped : public std::runtime_error {
+public:
+  Stopped(const std::string& what, int signal) : std::runtime_error(what), signal_(signal) {}
+  int signal() const noexcept { return signal_; }
+
+private:
+  int signal_;
+};
 
 } // namespace tamp::process

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/measurements.hpp"
+#include "core/binary_stream.hpp"
 #include "core/rng.hpp"
 #include "engine/world.hpp"
 #include "io/model.hpp"
@@ -30,6 +31,9 @@ public:
   virtual double progress(const StageContext& ctx) const = 0;
   // What ended the stage, for the summary ("target pressure reached", "max_duration").
   virtual std::string ended_by() const = 0;
+  // The stage's own progress state, for checkpoints (the walls' motions are the world's).
+  virtual void save(BinaryWriter&) const {}
+  virtual void load(BinaryReader&) {}
 };
 
 std::unique_ptr<Stage> make_stage(const io::Stage& spec);

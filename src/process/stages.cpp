@@ -91,6 +91,14 @@ public:
     return std::max(by_time, by_ratio);
   }
   std::string ended_by() const override { return ended_by_; }
+  void save(BinaryWriter& out) const override {
+    out.put(next_check_), out.put(ratio_), out.put(peak_), out.put(armed_);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    in.get(next_check_), in.get(ratio_), in.get(peak_), in.get(armed_);
+    ended_by_ = in.get_string();
+  }
 
 private:
   io::SettleStage spec_;
@@ -162,6 +170,14 @@ public:
     return p;
   }
   std::string ended_by() const override { return ended_by_; }
+  void save(BinaryWriter& out) const override {
+    out.put(start_z_), out.put(last_force_), out.put(last_z_);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    in.get(start_z_), in.get(last_force_), in.get(last_z_);
+    ended_by_ = in.get_string();
+  }
 
 private:
   bool finish(StageContext& c, std::string why) {
@@ -220,6 +236,14 @@ public:
     return 0.5 + 0.5 * (c.world.time() - free_since_) / spec_.unloaded_time;
   }
   std::string ended_by() const override { return ended_by_; }
+  void save(BinaryWriter& out) const override {
+    out.put(free_since_);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    in.get(free_since_);
+    ended_by_ = in.get_string();
+  }
 
 private:
   bool finish(StageContext& c, std::string why) {

@@ -47,8 +47,8 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
   std::string o = "{\n";
   o += fmt::format("  \"tamp_version\": {},\n", json_string(kVersion));
   o += fmt::format("  \"case\": {},\n", json_string(model.source));
-  o += fmt::format("  \"particles\": {},\n  \"total_mass_kg\": {},\n", s.particles,
-                   num(s.total_mass));
+  o += fmt::format("  \"particles\": {},\n  \"lost_particles\": {},\n  \"total_mass_kg\": {},\n",
+                   s.particles, s.lost_particles, num(s.total_mass));
   o += fmt::format("  \"time_step_s\": {},\n  \"steps\": {},\n", num(model.simulation.dt), s.steps);
   o += fmt::format("  \"wall_clock_s\": {},\n  \"particle_steps_per_second\": {},\n",
                    num(s.wall_clock), num(s.particle_steps_per_second));

@@ -10,6 +10,7 @@ from pathlib import Path
 tamp, work = sys.argv[1], Path(sys.argv[2])
 work.mkdir(parents=True, exist_ok=True)
 bad_dir = Path(__file__).resolve().parent.parent / "data" / "bad"
+# Each file gets a run with a signal-free exit; a crash (negative return code) fails.
 failures = []
 checked = 0
 
@@ -22,6 +23,8 @@ for case in sorted(bad_dir.glob("*.toml")):
     text = case.read_text()
     m = re.match(r"# expect: (.*?) \| (.*)\n", text)
     key, fragment = (m.group(1).strip(), m.group(2).strip()) if m else ("", "empty")
+    f = re.search(r"^# expect-file: (\S+?)(?::(\d+))?$", text, re.M)
+    other_file = (str(case.parent / f.group(1)), f.group(2)) if f else None
     for command in (["check", str(case)], ["run", str(case), "--output", str(work / case.stem)]):
         r = run(*command)
         checked += 1
@@ -35,8 +38,12 @@ for case in sorted(bad_dir.glob("*.toml")):
             problems.append(f"the message does not name the key '{key}'")
         if fragment not in msg:
             problems.append(f"the message lacks '{fragment}'")
-        if key and not re.search(re.escape(str(case)) + r":\d+:", msg):
+        if key and not re.search(re.escape(str(case)) + r":\d+[:)]", msg):
             problems.append("the message gives no line number")
+        if other_file and other_file[0] not in msg:
+            problems.append(f"the message does not name the file {other_file[0]}")
+        if other_file and other_file[1] and f"{other_file[0]}:{other_file[1]}:" not in msg:
+            problems.append(f"the message does not give line {other_file[1]} of {other_file[0]}")
         if (work / case.stem / "timeseries.csv").exists():
             problems.append("a run started despite the bad input")
         if problems:

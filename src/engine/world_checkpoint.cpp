@@ -1,0 +1,108 @@
+// The engine's part of a checkpoint: all state that later steps read, written raw so that a
+// resumed run continues with the same bits.
+#include <fmt/format.h>
+
+#include "engine/world.hpp"
+
+namespace tamp::engine {
+
+namespace {
+
+void save_motion(BinaryWriter& out, const WallMotion& m) {
+  out.put(m.kind);
+  out.put(m.velocity);
+  out.put_vector(m.table.x());
+  out.put_vector(m.table.y());
+  out.put(m.start_time);
+  out.put(m.start_z);
+}
+
+void load_motion(BinaryReader& in, WallMotion& m) {
+  in.get(m.kind);
+  in.get(m.velocity);
+  std::vector<double> x, y;
+  in.get_vector(x);
+  in.get_vector(y);
+  m.table = Table1D(std::move(x), std::move(y));
+  in.get(m.start_time);
+  in.get(m.start_z);
+}
+
+} // namespace
+
+void World::save(BinaryWriter& out) const {
+  const auto& p = particles;
+  out.put_vector(p.x), out.put_vector(p.v), out.put_vector(p.omega);
+  out.put_vector(p.force), out.put_vector(p.torque);
+  out.put_vector(p.radius), out.put_vector(p.mass), out.put_vector(p.inertia);
+  out.put_vector(p.material), out.put_vector(p.id);
+
+  out.put<std::uint64_t>(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    out.put_string(wall.name);
+    out.put(wall.point);
+    out.put(wall.vz);
+    save_motion(out, wall.motion);
+    out.put(wall.force);
+    out.put(wall.normal_force_sum);
+    out.put<std::uint64_t>(wall.contacts);
+    const WallContacts& wc = wall_contacts_[w];
+    out.put_vector(wc.state), out.put_vector(wc.touching);
+    out.put_vector(wc.force_on_wall), out.put_vector(wc.normal_force);
+  }
+
+  const auto& c = contacts_;
+  out.put_vector(c.pairs), out.put_vector(c.state), out.put_vector(c.touching);
+  out.put_vector(c.force_on_j), out.put_vector(c.torque_i), out.put_vector(c.torque_j);
+  out.put_vector(c.normal_force), out.put_vector(c.offset), out.put_vector(c.pair_of);
+
+  out.put_vector(x_at_build_);
+  out.put(forces_valid_);
+  out.put(rebuild_pending_);
+  out.put(steps_);
+  out.put(rebuilds_);
+  out.put<std::uint64_t>(touching_pairs_);
+}
+
+void World::load(BinaryReader& in) {
+  auto& p = particles;
+  in.get_vector(p.x), in.get_vector(p.v), in.get_vector(p.omega);
+  in.get_vector(p.force), in.get_vector(p.torque);
+  in.get_vector(p.radius), in.get_vector(p.mass), in.get_vector(p.inertia);
+  in.get_vector(p.material), in.get_vector(p.id);
+
+  const auto n_walls = in.get<std::uint64_t>();
+  if (n_walls != walls.size())
+    throw RunError(fmt::format("the checkpoint has {} walls, the case {}", n_walls, walls.size()));
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    Wall& wall = walls[w];
+    const std::string name = in.get_string();
+    if (name != wall.name)
+      throw RunError(fmt::format("the checkpoint's wall '{}' is '{}' in the case", name, wall.name));
+    in.get(wall.point);
+    in.get(wall.vz);
+    load_motion(in, wall.motion);
+    in.get(wall.force);
+    in.get(wall.normal_force_sum);
+    wall.contacts = in.get<std::uint64_t>();
+    WallContacts& wc = wall_contacts_[w];
+    in.get_vector(wc.state), in.get_vector(wc.touching);
+    in.get_vector(wc.force_on_wall), in.get_vector(wc.normal_force);
+  }
+
+  auto& c = contacts_;
+  in.get_vector(c.pairs), in.get_vector(c.state), in.get_vector(c.touching);
+  in.get_vector(c.force_on_j), in.get_vector(c.torque_i), in.get_vector(c.torque_j);
+  in.get_vector(c.normal_force), in.get_vector(c.offset), in.get_vector(c.pair_of);
+
+  in.get_vector(x_at_build_);
+  in.get(forces_valid_);
+  in.get(rebuild_pending_);
+  in.get(steps_);
+  in.get(rebuilds_);
+  touching_pairs_ = in.get<std::uint64_t>();
+  time_ = static_cast<double>(steps_) * settings_.dt;
+}
+
+} // namespace tamp::engine
