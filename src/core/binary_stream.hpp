@@ -11,7 +11,8 @@
 
 namespace tamp {
 
-inline std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ULL) {
+inline std::uint64_t fnv1a(const void* data, std::size_t n,
+                           std::uint64_t h = 1469598103934665603ULL) {
   const auto* p = static_cast<const unsigned char*>(data);
   for (std::size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 1099511628211ULL;
   return h;
@@ -70,7 +71,9 @@ private:
     std::memcpy(p, data_.data() + pos_, n);
     pos_ += n;
   }
-  [[noreturn]] void fail() const { throw RunError(what_ + ": the checkpoint is truncated or damaged"); }
+  [[noreturn]] void fail() const {
+    throw RunError(what_ + ": the checkpoint is truncated or damaged");
+  }
   const std::string& data_;
   std::string what_;
   std::size_t pos_ = 0;

@@ -79,7 +79,8 @@ void World::load(BinaryReader& in) {
     Wall& wall = walls[w];
     const std::string name = in.get_string();
     if (name != wall.name)
-      throw RunError(fmt::format("the checkpoint's wall '{}' is '{}' in the case", name, wall.name));
+      throw RunError(
+          fmt::format("the checkpoint's wall '{}' is '{}' in the case", name, wall.name));
     in.get(wall.point);
     in.get(wall.vz);
     load_motion(in, wall.motion);
