@@ -49,6 +49,8 @@ target_compile_options(tamp_lib PRIVATE ${TAMP_WARNINGS})
 add_executable(tamp src/cli/main.cpp)
 target_link_libraries(tamp PRIVATE tamp_lib)
 target_compile_options(tamp PRIVATE ${TAMP_WARNINGS})
+# `tamp contact --plot` runs the plot script of this source tree.
+target_compile_definitions(tamp PRIVATE TAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(TAMP_BUILD_TESTS)
   enable_testing()

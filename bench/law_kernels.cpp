@@ -2,20 +2,16 @@
 // Run: build/release/bench/tamp_microbench
 #include <benchmark/benchmark.h>
 
+#include "contact/contact_model.hpp"
 #include "contact/effective.hpp"
-#include "contact/hertz_mindlin.hpp"
 #include "core/rng.hpp"
 #include "engine/neighbour_search.hpp"
 
 using namespace tamp;
 
-static void BM_HertzMindlinEvaluate(benchmark::State& state) {
-  const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
-  contact::HertzMindlin::Params p;
-  p.e_eff = contact::effective_youngs_modulus(m, m);
-  p.g_eff = contact::effective_shear_modulus(m, m);
-  p.beta = contact::damping_beta(0.5);
-  p.friction = 0.5;
+namespace {
+
+std::vector<contact::Kinematics> random_contacts() {
   Rng rng(1);
   std::vector<contact::Kinematics> ks(1024);
   for (auto& k : ks) {
@@ -27,17 +23,63 @@ static void BM_HertzMindlinEvaluate(benchmark::State& state) {
     k.m_eff = 6.5e-7;
     k.dt = 2.5e-6;
   }
-  std::vector<contact::HertzMindlin::State> s(ks.size());
+  return ks;
+}
+
+// Evaluates one law on 1024 random contacts through the engine's dispatch (the variant), as the
+// force loop does.
+void run_law(benchmark::State& state, const contact::ContactModel& model) {
+  const auto ks = random_contacts();
+  std::vector<contact::LawState> s(ks.size());
   for (auto _ : state) {
     for (std::size_t c = 0; c < ks.size(); ++c) {
-      const auto [f, next] = contact::evaluate(p, s[c], ks[c]);
+      const auto [f, next] = contact::evaluate(model, s[c], ks[c]);
       s[c] = next;
       benchmark::DoNotOptimize(f);
     }
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(ks.size()));
 }
+
+} // namespace
+
+static void BM_HertzMindlinEvaluate(benchmark::State& state) {
+  const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
+  contact::HertzMindlin::Params p;
+  p.e_eff = contact::effective_youngs_modulus(m, m);
+  p.g_eff = contact::effective_shear_modulus(m, m);
+  p.beta = contact::damping_beta(0.5);
+  p.friction = 0.5;
+  run_law(state, {p, 0.0});
+}
 BENCHMARK(BM_HertzMindlinEvaluate);
+
+static void BM_LudingEvaluate(benchmark::State& state) {
+  contact::Luding::Params p;
+  p.k1 = 1e4;
+  p.k2_max = 5e4;
+  p.kc = 2e3;
+  p.phi_f = 0.05;
+  p.beta = contact::damping_beta(0.5);
+  p.friction = 0.5;
+  run_law(state, {p, 0.0});
+}
+BENCHMARK(BM_LudingEvaluate);
+
+static void BM_EepaEvaluate(benchmark::State& state) {
+  contact::Eepa::Params p;
+  p.e_eff = 5.5e7;
+  p.n = 1.5;
+  p.chi = 1.5;
+  p.lambda_p = 0.5;
+  p.f0 = -1e-5;
+  p.surface_energy = 0.05;
+  p.mt = 2.0 / 7.0;
+  p.beta = contact::damping_beta(0.5);
+  p.friction = 0.5;
+  run_law(state, {p, 0.0});
+}
+BENCHMARK(BM_EepaEvaluate);
 
 static void BM_NeighbourCells(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));

@@ -14,7 +14,8 @@ file(GLOB TAMP_SYSTEM_TESTS CONFIGURE_DEPENDS system/*.cpp)
 add_executable(tamp_system_tests ${TAMP_SYSTEM_TESTS})
 target_link_libraries(tamp_system_tests PRIVATE tamp_lib GTest::gtest_main)
 target_compile_options(tamp_system_tests PRIVATE ${TAMP_WARNINGS})
-target_compile_definitions(tamp_system_tests PRIVATE TAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(tamp_system_tests PRIVATE TAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                     TAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tamp_system_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS system)
 
 # The command line as a user meets it: bad input, output files read back by VTK's own reader,

@@ -2,11 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fmt/format.h>
+#include <fstream>
 
 #include "cli/peer_benchmark.hpp"
 #include "core/diagnostics.hpp"
 #include "io/case_file.hpp"
+#include "process/contact_lab.hpp"
 #include "process/simulation.hpp"
 #include "tamp/version.hpp"
 
@@ -58,6 +61,14 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a case file and print the resolved case");
   check->add_option("case", check_path, "case file (TOML)")->required();
 
+  std::string lab_case, lab_out, lab_plot;
+  auto* lab =
+      app.add_subcommand("contact", "the single-contact lab: drive one contact of the case's "
+                                    "[contact_test] and write its force curve");
+  lab->add_option("case", lab_case, "case file with a [contact_test] section")->required();
+  lab->add_option("--out", lab_out, "CSV file (one row per step)")->required();
+  lab->add_option("--plot", lab_plot, "also draw the force-overlap curve to this PNG");
+
   tamp::cli::BenchOptions bench_opts;
   auto* bench =
       app.add_subcommand("bench", "the reference die-compaction benchmark of shared/peers");
@@ -73,6 +84,8 @@ int main(int argc, char** argv) {
   bench
       ->add_option("--coulomb-limit", bench_opts.coulomb_limit, "spring (LIGGGHTS parity) or total")
       ->check(CLI::IsMember({"spring", "total"}));
+  bench->add_option("--law", bench_opts.law, "contact law of the particles and walls")
+      ->check(CLI::IsMember({"hertz_mindlin", "luding", "eepa"}));
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -88,10 +101,30 @@ int main(int argc, char** argv) {
       fmt::print("{}", tamp::io::describe(model));
       return 0;
     }
+    if (*lab) {
+      const auto model = tamp::io::load_case(lab_case);
+      std::ofstream csv(lab_out);
+      if (!csv) throw tamp::RunError(fmt::format("cannot write '{}'", lab_out));
+      const auto r = tamp::process::run_contact_lab(model, csv);
+      csv.close();
+      fmt::print("tamp contact: {} rows to {}; normal force from {:.6g} to {:.6g} N; work absorbed "
+                 "{:.6g} J{}\n",
+                 r.rows, lab_out, r.min_force, r.max_force, r.dissipated,
+                 model.contact_test->collision ? fmt::format("; restitution {:.6f}", r.restitution)
+                                               : "");
+      if (!lab_plot.empty()) {
+        const std::string cmd =
+            fmt::format("/usr/bin/python3 '{}/scripts/plot_contact.py' '{}' '{}'", TAMP_SOURCE_DIR,
+                        lab_out, lab_plot);
+        if (std::system(cmd.c_str()) != 0) throw tamp::RunError("the plot script failed: " + cmd);
+      }
+      return 0;
+    }
     if (*bench) {
       const auto r = tamp::cli::run_peer_benchmark(bench_opts);
-      fmt::print("tamp bench: N = {}, threads = {}, {} timed steps in {:.3f} s\n", r.particles,
-                 bench_opts.threads, bench_opts.timed_steps, r.seconds);
+      fmt::print("tamp bench: N = {}, threads = {}, law = {}, {} timed steps in {:.3f} s\n",
+                 r.particles, bench_opts.threads, bench_opts.law, bench_opts.timed_steps,
+                 r.seconds);
       fmt::print("  particle-steps/s = {:.4g}, punch force = {:.4g} N, particle contacts = {}\n",
                  r.particle_steps_per_second, r.punch_force, r.contacts);
       fmt::print(

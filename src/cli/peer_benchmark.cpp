@@ -55,7 +55,32 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   hm.coulomb_limit =
       o.coulomb_limit == "total" ? contact::CoulombLimit::total : contact::CoulombLimit::spring;
   engine::EngineSettings settings{2.5e-6, {0.0, 0.0, -9.81}, 1.0e-4};
-  engine::World world(settings, 1, {contact::ContactModel{hm, 0.0}}, {0});
+  contact::Law law = hm;
+  if (o.law == "luding") {
+    // Linear hysteresis of comparable stiffness (the Hertz S_n at 1 % overlap is ~3.9 kN/m).
+    contact::Luding::Params lu;
+    lu.k1 = 1e4;
+    lu.k2_max = 5e4;
+    lu.kc = 0.0;
+    lu.phi_f = 0.05;
+    lu.beta = hm.beta;
+    lu.friction = hm.friction;
+    lu.coulomb_limit = hm.coulomb_limit;
+    law = lu;
+  } else if (o.law == "eepa") {
+    // Non-linear EEPA with the Hertz loading stiffness (n = 3/2, k1 = (4/3) E* sqrt(R*)).
+    contact::Eepa::Params ep;
+    ep.e_eff = hm.e_eff;
+    ep.n = 1.5;
+    ep.chi = 1.5;
+    ep.lambda_p = 0.5;
+    ep.mt = 2.0 / 7.0;
+    ep.beta = hm.beta;
+    ep.friction = hm.friction;
+    ep.coulomb_limit = hm.coulomb_limit;
+    law = ep;
+  }
+  engine::World world(settings, 1, {contact::ContactModel{law, 0.0}}, {0});
   for (const auto& p : packing) world.add_particle(p.id, p.x, 0.5 * p.diameter, 2500.0, 0);
 
   engine::Wall floor;

@@ -12,6 +12,7 @@ struct BenchOptions {
   long warmup_steps = 1000;             // punch at rest, untimed (contact history builds up)
   long timed_steps = 10000;             // punch moving down, timed
   std::string coulomb_limit = "spring"; // LIGGGHTS' choice, for parity
+  std::string law = "hertz_mindlin";    // or luding / eepa, to compare the cost of the laws
 };
 
 struct BenchResult {

@@ -13,24 +13,23 @@
 // value-initialised at first touch), evaluate() returning the force and the new state (the engine
 // commits it; calling evaluate() again with the old state is a free "probe"), critical_dt().
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 #include <utility>
 
 #include "contact/kinematics.hpp"
+#include "contact/tangential/spring.hpp"
 
 namespace tamp::contact {
-
-// Which part of the tangential force Coulomb's limit caps (physics/contact-laws.md M1 leaves it
-// open: EDEM does not say). `total`: spring + damping, the spring is reset so that it sits exactly
-// at the limit (LAMMPS pair granular). `spring`: the spring alone, and tangential damping is
-// dropped while sliding (LIGGGHTS 3.8 `tangential history`), for parity runs with LIGGGHTS.
-enum class CoulombLimit { total, spring };
 
 struct HertzMindlin {
   static constexpr std::string_view kKeyword = "hertz_mindlin";
 
+  static constexpr std::array<std::string_view, 0> kStateNames = {};
+
   struct Params {
+    using Law = HertzMindlin;
     double e_eff = 0.0;        // E* [Pa]
     double g_eff = 0.0;        // G* [Pa]
     double beta = 0.0;         // |beta| from the coefficient of restitution [-]
@@ -43,6 +42,8 @@ struct HertzMindlin {
     Vec3 xi; // accumulated tangential displacement of j relative to i [m]
   };
 
+  static std::array<double, 0> state_values(const State&) noexcept { return {}; }
+
   // Critical time step of one contact at overlap delta: 2 sqrt(m*/S_n) (seed 004 eq. 16).
   static double critical_dt(const Params& p, double m_eff, double r_eff, double overlap) noexcept {
     const double sn = 2.0 * p.e_eff * std::sqrt(r_eff * overlap);
@@ -54,18 +55,6 @@ struct HertzMindlin {
 // relative to i, so it changes sign.
 inline HertzMindlin::State swapped(const HertzMindlin::State& s) noexcept {
   return {-s.xi};
-}
-
-// Rotates a stored tangential spring into the current tangent plane, keeping its length
-// (physics/contact-laws.md 0.4 step 1), so that a rigid rotation of a stuck pair does not change
-// |F_t|.
-inline Vec3 rotate_into_tangent_plane(const Vec3& xi, const Vec3& n) noexcept {
-  const double len2 = norm2(xi);
-  if (len2 == 0.0) return xi;
-  const Vec3 projected = xi - dot(n, xi) * n;
-  const double plen2 = norm2(projected);
-  if (plen2 == 0.0) return Vec3{}; // spring exactly along the new normal: nothing tangential left
-  return projected * std::sqrt(len2 / plen2);
 }
 
 inline constexpr double kSqrt5Over6 = 0.91287092917527685576;
@@ -83,28 +72,9 @@ inline std::pair<ContactForce, HertzMindlin::State> evaluate(const HertzMindlin:
   if (p.clip_tensile) fn = std::max(fn, 0.0);
 
   const double ct = 2.0 * kSqrt5Over6 * p.beta * std::sqrt(st * k.m_eff);
-  HertzMindlin::State next;
-  next.xi = rotate_into_tangent_plane(s.xi, k.normal) + k.v_tangential * k.dt;
-  const double f_coulomb = p.friction * std::max(fn, 0.0);
-  Vec3 ft;
-  if (p.coulomb_limit == CoulombLimit::total) {
-    ft = -st * next.xi - ct * k.v_tangential;
-    const double ft_len2 = norm2(ft); // squared: the sqrt is only needed when sliding
-    if (ft_len2 > f_coulomb * f_coulomb) {
-      ft = ft * (f_coulomb / std::sqrt(ft_len2));
-      next.xi = -(1.0 / st) * (ft + ct * k.v_tangential); // spring sits exactly at the limit
-    }
-  } else {
-    const Vec3 spring = -st * next.xi;
-    const double spring_len2 = norm2(spring);
-    if (spring_len2 > f_coulomb * f_coulomb) {
-      ft = spring * (f_coulomb / std::sqrt(spring_len2)); // sliding: no damping (LIGGGHTS)
-      next.xi = -(1.0 / st) * ft;
-    } else {
-      ft = spring - ct * k.v_tangential;
-    }
-  }
-  return {ContactForce{fn, ft, sn}, next};
+  const auto t = tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct,
+                                   p.friction * std::max(fn, 0.0), p.coulomb_limit);
+  return {ContactForce{fn, t.force, sn}, HertzMindlin::State{t.xi}};
 }
 
 } // namespace tamp::contact

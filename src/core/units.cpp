@@ -32,7 +32,12 @@ constexpr std::array kUnits = {
   UnitRow{"m/s", Dimension::velocity, 1.0},    UnitRow{"mm/s", Dimension::velocity, 1e-3},
   UnitRow{"m/s2", Dimension::acceleration, 1.0}, UnitRow{"m/s^2", Dimension::acceleration, 1.0},
   UnitRow{"N", Dimension::force, 1.0},         UnitRow{"kN", Dimension::force, 1e3},
-  UnitRow{"mN", Dimension::force, 1e-3},
+  UnitRow{"mN", Dimension::force, 1e-3},      UnitRow{"uN", Dimension::force, 1e-6},
+  UnitRow{"µN", Dimension::force, 1e-6},
+  UnitRow{"N/m", Dimension::stiffness, 1.0},   UnitRow{"kN/m", Dimension::stiffness, 1e3},
+  UnitRow{"N/mm", Dimension::stiffness, 1e3},
+  UnitRow{"J/m2", Dimension::surface_energy, 1.0}, UnitRow{"J/m^2", Dimension::surface_energy, 1.0},
+  UnitRow{"mJ/m2", Dimension::surface_energy, 1e-3}, UnitRow{"mJ/m^2", Dimension::surface_energy, 1e-3},
 };
 // clang-format on
 
@@ -47,7 +52,7 @@ std::string_view trim(std::string_view s) {
 std::string_view si_unit(Dimension d) noexcept {
   switch (d) {
   case Dimension::dimensionless:
-    return "1 (dimensionless)";
+    return "1";
   case Dimension::length:
     return "m";
   case Dimension::time:
@@ -64,6 +69,12 @@ std::string_view si_unit(Dimension d) noexcept {
     return "m/s^2";
   case Dimension::force:
     return "N";
+  case Dimension::stiffness:
+    return "N/m";
+  case Dimension::surface_energy:
+    return "J/m^2";
+  case Dimension::power_stiffness:
+    return "N/m^n";
   }
   return "?";
 }
@@ -88,12 +99,20 @@ std::string_view dimension_name(Dimension d) noexcept {
     return "acceleration";
   case Dimension::force:
     return "force";
+  case Dimension::stiffness:
+    return "stiffness";
+  case Dimension::surface_energy:
+    return "surface energy";
+  case Dimension::power_stiffness:
+    return "power-law stiffness";
   }
   return "?";
 }
 
 std::string expected_quantity(Dimension d) {
   if (d == Dimension::dimensionless) return "a dimensionless number";
+  if (d == Dimension::power_stiffness)
+    return "a power-law stiffness in N/m^n (a plain SI number: its unit depends on the exponent)";
   return fmt::format("a {} in {}", dimension_name(d), si_unit(d));
 }
 
@@ -113,8 +132,9 @@ ParsedQuantity parse_quantity(std::string_view text, Dimension d) {
                                dimension_name(row.dimension), expected_quantity(d))};
     return {value * row.to_si, {}};
   }
-  return {0.0, fmt::format("unknown unit '{}' (expected {} or a multiple such as mm, MPa, ms)",
-                           unit, si_unit(d))};
+  return {0.0, fmt::format("unknown unit '{}' (expected {}; units such as mm, MPa, ms, g/cm3 "
+                           "are understood)",
+                           unit, expected_quantity(d))};
 }
 
 } // namespace tamp

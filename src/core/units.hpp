@@ -17,6 +17,9 @@ enum class Dimension {
   velocity,
   acceleration,
   force,
+  stiffness,       // N/m
+  surface_energy,  // J/m^2
+  power_stiffness, // N/m^n of a power-law branch: SI numbers only, no units
 };
 
 // The SI unit of a dimension, for messages ("expected m").

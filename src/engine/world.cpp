@@ -372,7 +372,7 @@ void World::check_stability(double max_overlap, double max_speed) const {
       what += fmt::format("{}the contact of particles {} and {} (law {}) overlaps {:.3g} R* (limit "
                           "simulation.max_overlap = {:g} R*)",
                           what.empty() ? "" : "; ", p.id[i], p.id[j],
-                          contact::HertzMindlin::kKeyword, worst, max_overlap);
+                          model(p.material[i], p.material[j]).keyword(), worst, max_overlap);
       culprit = i;
     } else {
       what += fmt::format("{}a particle overlaps a wall by {:.3g} R* (limit {:g})",

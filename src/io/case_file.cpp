@@ -21,7 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kReferenceOverlap = 0.1;
 
 const std::vector<std::string> kStageNames = {"fill", "settle", "press", "hold", "release"};
-const std::vector<std::string> kLawNames = {"hertz_mindlin"};
+const std::vector<std::string> kLawNames = {"hertz_mindlin", "luding", "eepa"};
 
 std::string list(const std::vector<std::string>& v) {
   std::string out;
@@ -56,6 +56,7 @@ public:
     const toml::table* die = top.table("die", Need::required);
     const toml::array* process = top.array("process", Need::required);
     const toml::table* output = top.table("output", Need::optional);
+    const toml::table* lab = top.table("contact_test", Need::optional);
     top.finish();
 
     if (mats) parse_materials(*mats);
@@ -64,7 +65,8 @@ public:
     if (contacts) parse_contacts(*contacts, top.line_of("contacts"));
     if (process) parse_process(*process, top.line_of("process"));
     parse_output(output);
-    parse_simulation(sim); // last: the time-step check needs the powder and the laws
+    parse_simulation(sim); // the time-step check needs the powder and the laws
+    if (lab && diag_.ok()) parse_contact_test(*lab);
     if (!diag_.ok()) throw InputError(diag_);
     return std::move(model_);
   }
@@ -216,9 +218,11 @@ private:
           r.error("normal",
                   fmt::format("unknown contact law '{}'{}", *law, suggestion(*law, kLawNames)));
       }
-      if (const auto tan = r.string("tangential", Need::optional); tan && *tan != "mindlin")
-        r.error("tangential",
-                fmt::format("unknown tangential law '{}' (expected 'mindlin')", *tan));
+      // Hertz-Mindlin has the Mindlin spring; the hysteretic laws a linear spring (Walton-Braun).
+      const std::string tangential = cp.normal == "hertz_mindlin" ? "mindlin" : "linear";
+      if (const auto tan = r.string("tangential", Need::optional); tan && *tan != tangential)
+        r.error("tangential", fmt::format("the tangential law of '{}' is '{}', got '{}'", cp.normal,
+                                          tangential, *tan));
       cp.restitution = r.quantity("restitution", Dimension::dimensionless, Need::required,
                                   Bounds{0.0, 1.0, true, false})
                            .value_or(0.5);
@@ -237,24 +241,22 @@ private:
         else
           r.error("coulomb_limit", fmt::format("expected 'total' or 'spring', got '{}'", *lim));
       }
+      std::optional<contact::Law> law;
+      const bool known_law =
+          std::find(kLawNames.begin(), kLawNames.end(), cp.normal) != kLawNames.end();
+      if (pair_ok && known_law)
+        law = parse_law(r, path, cp);
+      else
+        r.allow(cp.normal); // its parameters cannot be checked without a valid pair and law
       r.finish();
-      if (!pair_ok) continue;
+      if (!pair_ok || !law) continue;
       if (model_.model_of_pair[cp.a * nm + cp.b] >= 0) {
         r.error("pair", fmt::format("the pair ({}, {}) is defined twice",
                                     model_.materials[cp.a].name, model_.materials[cp.b].name));
         continue;
       }
-      const auto& ma = model_.materials[cp.a].elastic;
-      const auto& mb = model_.materials[cp.b].elastic;
-      contact::HertzMindlin::Params hm;
-      hm.e_eff = contact::effective_youngs_modulus(ma, mb);
-      hm.g_eff = contact::effective_shear_modulus(ma, mb);
-      hm.beta = contact::damping_beta(cp.restitution);
-      hm.friction = cp.friction;
-      hm.clip_tensile = cp.clip_tensile;
-      hm.coulomb_limit = cp.coulomb_limit;
       const int idx = static_cast<int>(model_.models.size());
-      model_.models.push_back({hm, cp.rolling_friction});
+      model_.models.push_back({*law, cp.rolling_friction});
       model_.model_of_pair[cp.a * nm + cp.b] = idx;
       model_.model_of_pair[cp.b * nm + cp.a] = idx;
       model_.pairs.push_back(cp);
@@ -270,6 +272,103 @@ private:
                                 model_.materials[pm].name, model_.materials[other].name,
                                 model_.materials[pm].name, model_.materials[other].name));
     }
+  }
+
+  // The law of one pair from its keyword and (for the hysteretic laws) its parameter table.
+  std::optional<contact::Law> parse_law(TableReader& r, const std::string& path,
+                                        const ContactPair& cp) {
+    const auto& ma = model_.materials[cp.a].elastic;
+    const auto& mb = model_.materials[cp.b].elastic;
+    const double beta = contact::damping_beta(cp.restitution);
+    if (cp.clip_tensile && cp.normal != "hertz_mindlin")
+      r.error("clip_tensile", "clip_tensile applies to hertz_mindlin only");
+    if (cp.normal == "hertz_mindlin") {
+      contact::HertzMindlin::Params hm;
+      hm.e_eff = contact::effective_youngs_modulus(ma, mb);
+      hm.g_eff = contact::effective_shear_modulus(ma, mb);
+      hm.beta = beta;
+      hm.friction = cp.friction;
+      hm.clip_tensile = cp.clip_tensile;
+      hm.coulomb_limit = cp.coulomb_limit;
+      return hm;
+    }
+    const toml::table* t = r.table(cp.normal, Need::required);
+    if (!t) return std::nullopt;
+    TableReader L(*t, path + "." + cp.normal, file_, diag_);
+    if (cp.normal == "luding") {
+      contact::Luding::Params p;
+      p.k1 = L.quantity("k1", Dimension::stiffness, Need::required, Bounds::positive()).value_or(1);
+      p.k2_max = L.quantity("k2_max", Dimension::stiffness, Need::required, Bounds::positive())
+                     .value_or(1);
+      p.kc = L.quantity("kc", Dimension::stiffness, Need::required, Bounds::non_negative())
+                 .value_or(0);
+      p.phi_f = L.quantity("phi_f", Dimension::dimensionless, Need::required,
+                           Bounds{0.0, 1.0, true, false})
+                    .value_or(0.05);
+      p.f0 = L.quantity("f0", Dimension::force, Need::optional, Bounds{-1e308, 0.0, false, false})
+                 .value_or(0.0);
+      p.kt_ratio =
+          L.quantity("kt_ratio", Dimension::dimensionless, Need::optional, Bounds::positive())
+              .value_or(p.kt_ratio);
+      if (const auto d = L.string("damping", Need::optional)) {
+        if (*d == "k1")
+          p.damping = contact::DampingStiffness::k1;
+        else if (*d == "branch")
+          p.damping = contact::DampingStiffness::branch;
+        else
+          L.error("damping", fmt::format("expected 'k1' or 'branch', got '{}'", *d));
+      }
+      if (L.has("k1") && L.has("k2_max") && p.k2_max < p.k1)
+        L.error("k2_max",
+                fmt::format("k2_max ({:g} N/m) must be >= k1 ({:g} N/m)", p.k2_max, p.k1));
+      p.beta = beta;
+      p.friction = cp.friction;
+      p.coulomb_limit = cp.coulomb_limit;
+      L.finish();
+      return p;
+    }
+    contact::Eepa::Params p;
+    p.e_eff = contact::effective_youngs_modulus(ma, mb);
+    p.n = L.quantity("slope_exponent", Dimension::dimensionless, Need::required,
+                     Bounds{1.0, 3.0, false, false})
+              .value_or(1.0);
+    p.chi = L.quantity("tensile_exponent", Dimension::dimensionless, Need::required,
+                       Bounds{0.0, 3.0, true, false})
+                .value_or(1.0);
+    p.lambda_p = L.quantity("plasticity_ratio", Dimension::dimensionless, Need::required,
+                            Bounds{0.0, 1.0, false, true})
+                     .value_or(0.0);
+    p.f0 = L.quantity("pull_off_force", Dimension::force, Need::required,
+                      Bounds{-1e308, 0.0, false, false})
+               .value_or(0.0);
+    p.k1 = L.quantity("loading_stiffness", Dimension::power_stiffness, Need::optional,
+                      Bounds::positive())
+               .value_or(0.0);
+    p.surface_energy = L.quantity("surface_energy", Dimension::surface_energy, Need::optional,
+                                  Bounds::non_negative())
+                           .value_or(0.0);
+    p.k_adh = L.quantity("adhesive_stiffness", Dimension::power_stiffness, Need::optional,
+                         Bounds::non_negative())
+                  .value_or(0.0);
+    if (L.has("surface_energy") && L.has("adhesive_stiffness"))
+      L.error("adhesive_stiffness",
+              "give either 'surface_energy' (J/m^2) or 'adhesive_stiffness', not both");
+    p.mt = L.quantity("tangential_stiffness_multiplier", Dimension::dimensionless, Need::required,
+                      Bounds::positive())
+               .value_or(2.0 / 7.0);
+    if (const auto d = L.string("damping", Need::optional)) {
+      if (*d == "tangent")
+        p.damping = contact::EepaDamping::tangent;
+      else if (*d == "virgin")
+        p.damping = contact::EepaDamping::virgin;
+      else
+        L.error("damping", fmt::format("expected 'tangent' or 'virgin', got '{}'", *d));
+    }
+    p.beta = beta;
+    p.friction = cp.friction;
+    p.coulomb_limit = cp.coulomb_limit;
+    L.finish();
+    return p;
   }
 
   void parse_process(const toml::array& arr, int array_line) {
@@ -414,6 +513,66 @@ private:
                               "upper punch starts at {:.4g} m): make the die higher, the powder "
                               "smaller or packing_fraction larger",
                               height, f.packing_fraction, top));
+  }
+
+  void parse_contact_test(const toml::table& t) {
+    TableReader r(t, "contact_test", file_, diag_);
+    ContactTest c;
+    c.line = r.line();
+    if (const toml::array* pair = r.array("pair", Need::required)) {
+      if (pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string()) {
+        r.error("pair", "expected two material names");
+      } else {
+        c.a = material_index(r, "pair", *(*pair)[0].value<std::string>()).value_or(0);
+        c.b = material_index(r, "pair", *(*pair)[1].value<std::string>()).value_or(0);
+        if (diag_.ok() && model_.model_of_pair[c.a * model_.materials.size() + c.b] < 0)
+          r.error("pair", "no [[contacts]] entry for this pair");
+      }
+    }
+    const std::string geometry = r.string("geometry", Need::optional).value_or("sphere-sphere");
+    if (geometry == "sphere-wall")
+      c.wall = true;
+    else if (geometry != "sphere-sphere")
+      r.error("geometry",
+              fmt::format("expected 'sphere-sphere' or 'sphere-wall', got '{}'", geometry));
+    c.diameter = r.quantity("diameter", Dimension::length, Need::optional, Bounds::positive())
+                     .value_or(model_.powder.diameter > 0 ? model_.powder.diameter : 1e-3);
+    c.dt = r.quantity("time_step", Dimension::time, Need::optional, Bounds::positive())
+               .value_or(model_.simulation.dt);
+    c.tangential_rate =
+        r.quantity("tangential_rate", Dimension::velocity, Need::optional, Bounds::any())
+            .value_or(0.0);
+    const toml::array* path = r.array("path", Need::optional);
+    if (const toml::table* col = r.table("collision", Need::optional)) {
+      TableReader cr(*col, "contact_test.collision", file_, diag_);
+      c.collision = cr.quantity("speed", Dimension::velocity, Need::required, Bounds::positive());
+      cr.finish();
+    }
+    if (path) {
+      std::size_t k = 0;
+      for (const auto& node : *path) {
+        const std::string key = fmt::format("contact_test.path[{}]", k++);
+        const auto* seg = node.as_table();
+        if (!seg) {
+          diag_.error(file_, static_cast<int>(node.source().begin.line), key,
+                      "expected { overlap = ..., rate = ... }");
+          continue;
+        }
+        TableReader sr(*seg, key, file_, diag_);
+        ContactTest::Segment s;
+        s.overlap =
+            sr.quantity("overlap", Dimension::length, Need::required, Bounds::any()).value_or(0);
+        s.rate = sr.quantity("rate", Dimension::velocity, Need::required, Bounds::positive())
+                     .value_or(1);
+        sr.finish();
+        c.path.push_back(s);
+      }
+    }
+    if (c.path.empty() == !c.collision)
+      r.error("path",
+              "give either a 'path' of { overlap, rate } targets or a 'collision' = { speed }");
+    r.finish();
+    model_.contact_test = c;
   }
 
   void parse_output(const toml::table* t) {
@@ -588,6 +747,39 @@ std::int64_t particle_count(const Model& model) {
   return 0;
 }
 
+std::string describe_law(const contact::Law& law) {
+  struct Printer {
+    std::string operator()(const contact::HertzMindlin::Params& p) const {
+      return fmt::format(
+          "tangential = \"mindlin\"\nclip_tensile = {}\n# derived: E* = {:.6g} Pa, G* = "
+          "{:.6g} Pa, |beta| = {:.6g}\n\n",
+          p.clip_tensile, p.e_eff, p.g_eff, p.beta);
+    }
+    std::string operator()(const contact::Luding::Params& p) const {
+      return fmt::format(
+          "tangential = \"linear\"\nluding = {{ k1 = {:g}, k2_max = {:g}, kc = {:g}, "
+          "phi_f = {:g}, f0 = {:g}, kt_ratio = {:g}, damping = \"{}\" }}\n"
+          "# derived: |beta| = {:.6g}\n\n",
+          p.k1, p.k2_max, p.kc, p.phi_f, p.f0, p.kt_ratio,
+          p.damping == contact::DampingStiffness::k1 ? "k1" : "branch", p.beta);
+    }
+    std::string operator()(const contact::Eepa::Params& p) const {
+      return fmt::format(
+          "tangential = \"linear\"\neepa = {{ slope_exponent = {:g}, tensile_exponent = {:g}, "
+          "plasticity_ratio = {:g}, pull_off_force = {:g}, loading_stiffness = {}, surface_energy "
+          "= "
+          "{:g}, adhesive_stiffness = {:g}, tangential_stiffness_multiplier = {:g}, damping = "
+          "\"{}\" }}\n# derived: E* = {:.6g} Pa, k2 = k1/(1 - plasticity_ratio), |beta| = "
+          "{:.6g}\n\n",
+          p.n, p.chi, p.lambda_p, p.f0,
+          p.k1 > 0 ? fmt::format("{:g}", p.k1) : std::string("\"(4/3) E* R*^(2-n)\""),
+          p.surface_energy, p.k_adh, p.mt,
+          p.damping == contact::EepaDamping::tangent ? "tangent" : "virgin", p.e_eff, p.beta);
+    }
+  };
+  return std::visit(Printer{}, law);
+}
+
 std::string describe(const Model& m) {
   std::string o;
   o += fmt::format("# resolved case: {} (SI units, defaults filled in)\n", m.source);
@@ -609,15 +801,12 @@ std::string describe(const Model& m) {
         mat.elastic.density, mat.elastic.youngs_modulus, mat.elastic.poisson_ratio);
   for (std::size_t k = 0; k < m.pairs.size(); ++k) {
     const auto& cp = m.pairs[k];
-    const auto& hm = std::get<contact::HertzMindlin::Params>(m.models[k].law);
-    o += fmt::format(
-        "[[contacts]]\npair = [\"{}\", \"{}\"]\nnormal = \"{}\"\ntangential = \"mindlin\"\n"
-        "restitution = {:g}\nfriction = {:g}\nrolling_friction = {:g}\nclip_tensile = {}\n"
-        "coulomb_limit = \"{}\"\n# derived: E* = {:.6g} Pa, G* = {:.6g} Pa, |beta| = {:.6g}\n\n",
-        m.materials[cp.a].name, m.materials[cp.b].name, cp.normal, cp.restitution, cp.friction,
-        cp.rolling_friction, cp.clip_tensile,
-        cp.coulomb_limit == contact::CoulombLimit::total ? "total" : "spring", hm.e_eff, hm.g_eff,
-        hm.beta);
+    o += fmt::format("[[contacts]]\npair = [\"{}\", \"{}\"]\nnormal = \"{}\"\nrestitution = {:g}\n"
+                     "friction = {:g}\nrolling_friction = {:g}\ncoulomb_limit = \"{}\"\n",
+                     m.materials[cp.a].name, m.materials[cp.b].name, cp.normal, cp.restitution,
+                     cp.friction, cp.rolling_friction,
+                     cp.coulomb_limit == contact::CoulombLimit::total ? "total" : "spring");
+    o += describe_law(m.models[k].law);
   }
   const auto& p = m.powder;
   o += fmt::format("[powder]\nmaterial = \"{}\"\n", m.materials[p.material].name);

@@ -96,6 +96,23 @@ struct Output {
   double checkpoint_wall_interval = 600.0; // wall-clock interval of checkpoints [s]; 0: off
 };
 
+// The single-contact lab (`tamp contact`): one contact driven along an overlap path, or a
+// head-on collision.
+struct ContactTest {
+  std::uint16_t a = 0, b = 0; // materials: particle, and particle or wall
+  bool wall = false;          // sphere-wall (R = infinity, m = infinity) instead of sphere-sphere
+  double diameter = 0.0;      // [m]
+  double dt = 0.0;            // [s]
+  struct Segment {
+    double overlap = 0.0; // target [m]
+    double rate = 0.0;    // |d overlap/dt| [m/s]
+  };
+  std::vector<Segment> path;       // load / unload / reload targets, or
+  std::optional<double> collision; // impact speed [m/s]
+  double tangential_rate = 0.0;    // sliding speed during the path [m/s]
+  int line = 0;
+};
+
 struct Simulation {
   std::uint64_t seed = 1;
   double dt = 0.0; // resolved time step [s]
@@ -123,6 +140,7 @@ struct Model {
   Die die;
   std::vector<Stage> stages;
   Output output;
+  std::optional<ContactTest> contact_test;
 };
 
 } // namespace tamp::io

@@ -37,6 +37,18 @@ std::string json_string(const std::string& s) {
 }
 
 namespace {
+// The papers behind each law, printed with the results (the LAMMPS citeme habit).
+std::string references_of(const std::string& law) {
+  if (law == "luding")
+    return "S. Luding, Granular Matter 10 (2008) 235, doi:10.1007/s10035-008-0099-x; O. Walton, R. "
+           "Braun, J. Rheol. 30 (1986) 949";
+  if (law == "eepa")
+    return "J.P. Morrissey, PhD thesis, Univ. of Edinburgh (2013); S.C. Thakur et al., Granular "
+           "Matter 16 (2014) 383; EDEM EEPA (with reconstructed adhesion, see docs/laws/eepa.md)";
+  return "Hertz 1882; Mindlin, J. Appl. Mech. 16 (1949) 259; Tsuji et al., Powder Technol. 71 "
+         "(1992) 239, doi:10.1016/0032-5910(92)88030-L; EDEM Hertz-Mindlin (no slip)";
+}
+
 // JSON has no NaN or infinity.
 std::string num(double v) {
   return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null";
@@ -70,16 +82,13 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
   o += "  ],\n  \"contact_laws\": [\n";
   for (std::size_t k = 0; k < model.pairs.size(); ++k) {
     const auto& cp = model.pairs[k];
-    o += fmt::format(
-        "    {{\"pair\": [{}, {}], \"normal\": {}, \"tangential\": \"mindlin\", \"restitution\": "
-        "{}, "
-        "\"friction\": {}, \"rolling_friction\": {}, \"references\": {}}}{}\n",
-        json_string(model.materials[cp.a].name), json_string(model.materials[cp.b].name),
-        json_string(cp.normal), num(cp.restitution), num(cp.friction), num(cp.rolling_friction),
-        json_string("Hertz 1882; Mindlin, J. Appl. Mech. 16 (1949) 259; Tsuji et al., Powder "
-                    "Technol. 71 (1992) 239, doi:10.1016/0032-5910(92)88030-L; EDEM Hertz-Mindlin "
-                    "(no slip)"),
-        k + 1 < model.pairs.size() ? "," : "");
+    o += fmt::format("    {{\"pair\": [{}, {}], \"normal\": {}, \"restitution\": "
+                     "{}, "
+                     "\"friction\": {}, \"rolling_friction\": {}, \"references\": {}}}{}\n",
+                     json_string(model.materials[cp.a].name),
+                     json_string(model.materials[cp.b].name), json_string(cp.normal),
+                     num(cp.restitution), num(cp.friction), num(cp.rolling_friction),
+                     json_string(references_of(cp.normal)), k + 1 < model.pairs.size() ? "," : "");
   }
   o += "  ],\n  \"warnings\": [";
   for (std::size_t k = 0; k < s.warnings.size(); ++k)

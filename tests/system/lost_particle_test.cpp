@@ -88,7 +88,8 @@ TEST(LostParticles, RemovalKeepsTheOthersHistory) {
   std::map<std::pair<std::int64_t, std::int64_t>, Vec3> before;
   for (std::size_t k = 0; k < c.size(); ++k)
     if (c.touching[k])
-      before[{w.particles.id[c.pairs[k].i], w.particles.id[c.pairs[k].j]}] = c.state[k].xi;
+      before[{w.particles.id[c.pairs[k].i], w.particles.id[c.pairs[k].j]}] =
+          contact::tangential_spring_of(c.state[k]);
   std::size_t slot = 0;
   while (w.particles.id[slot] != 5) ++slot;
   EXPECT_EQ(w.remove_particles({slot}), std::vector<std::int64_t>{5});
@@ -107,7 +108,7 @@ TEST(LostParticles, RemovalKeepsTheOthersHistory) {
       expected = it->second;
     }
     if (it != before.end()) {
-      EXPECT_EQ(c.state[k].xi, expected);
+      EXPECT_EQ(contact::tangential_spring_of(c.state[k]), expected);
       kept += norm(expected) > 0;
     }
   }

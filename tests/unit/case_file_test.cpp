@@ -174,3 +174,44 @@ TEST(CaseFile, MissingFilesAreNamed) {
   EXPECT_TRUE(found) << dump(ps);
   EXPECT_THROW(io::load_case("/nonexistent/case.toml"), InputError);
 }
+
+TEST(CaseFile, HystereticLawParametersAreChecked) {
+  const std::string luding = replace(
+      kGood, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5",
+      "normal = \"luding\"\nrestitution = 0.5\nfriction = 0.5\nluding = { k1 = \"10 kN/m\", "
+      "k2_max = \"5 kN/m\", kc = -1.0, phi_f = 0.05, k3 = 1 }");
+  auto ps = problems_of(luding);
+  EXPECT_TRUE(has(ps, "contacts[0].luding.k2_max", "must be >= k1")) << dump(ps);
+  EXPECT_TRUE(has(ps, "contacts[0].luding.kc", "must be >= 0")) << dump(ps);
+  EXPECT_TRUE(has(ps, "contacts[0].luding.k3", "unknown key")) << dump(ps);
+
+  const std::string eepa = replace(
+      kGood, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5",
+      "normal = \"eepa\"\nrestitution = 0.5\nfriction = 0.5\neepa = { slope_exponent = 1.5, "
+      "tensile_exponent = 1.5, plasticity_ratio = 1.0, pull_off_force = \"1 mN\", "
+      "surface_energy = -1.0, adhesive_stiffness = 10.0, tangential_stiffness_multiplier = 0.3 }");
+  ps = problems_of(eepa);
+  EXPECT_TRUE(has(ps, "contacts[0].eepa.plasticity_ratio", "in [0, 1)")) << dump(ps);
+  EXPECT_TRUE(has(ps, "contacts[0].eepa.pull_off_force", "<= 0")) << dump(ps);
+  EXPECT_TRUE(has(ps, "contacts[0].eepa.surface_energy", "must be >= 0")) << dump(ps);
+  EXPECT_TRUE(has(ps, "contacts[0].eepa.adhesive_stiffness", "not both")) << dump(ps);
+
+  ps = problems_of(replace(kGood, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5",
+                           "normal = \"eepa\"\nrestitution = 0.5\nfriction = 0.5"));
+  EXPECT_TRUE(has(ps, "contacts[0].eepa", "required key is missing")) << dump(ps);
+}
+
+TEST(CaseFile, ContactTestSection) {
+  const std::string lab =
+      std::string(kGood) +
+      "[contact_test]\npair = [\"powder\", \"steel\"]\ngeometry = \"sphere-wall\"\n"
+      "path = [ { overlap = \"5 um\", rate = \"1 mm/s\" }, { overlap = 0, rate = 1e-3 } ]\n";
+  const io::Model m = io::parse_case(lab, "case.toml", "");
+  ASSERT_TRUE(m.contact_test);
+  EXPECT_TRUE(m.contact_test->wall);
+  ASSERT_EQ(m.contact_test->path.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.contact_test->path[0].overlap, 5e-6);
+  const auto ps =
+      problems_of(std::string(kGood) + "[contact_test]\npair = [\"powder\", \"powder\"]\n");
+  EXPECT_TRUE(has(ps, "contact_test.path", "either a 'path'")) << dump(ps);
+}

@@ -11,17 +11,17 @@ TEST(ContactStore, RebuildCarriesHistoryOfSurvivingPairs) {
   engine::ContactStore store;
   store.rebuild({{0, 1}, {0, 3}, {1, 2}, {2, 3}}, 4);
   for (std::size_t k = 0; k < store.size(); ++k) {
-    store.state[k].xi = {static_cast<double>(k + 1), 0.0, 0.0};
+    store.state[k] = contact::HertzMindlin::State{{static_cast<double>(k + 1), 0.0, 0.0}};
     store.touching[k] = 1;
   }
   // (0,3) disappears, (1,3) and (0,2) are new.
   store.rebuild({{0, 1}, {0, 2}, {1, 2}, {1, 3}, {2, 3}}, 4);
   ASSERT_EQ(store.size(), 5u);
-  EXPECT_EQ(store.state[0].xi.x, 1.0); // (0,1)
-  EXPECT_EQ(store.state[1].xi.x, 0.0); // (0,2) new
-  EXPECT_EQ(store.state[2].xi.x, 3.0); // (1,2)
-  EXPECT_EQ(store.state[3].xi.x, 0.0); // (1,3) new
-  EXPECT_EQ(store.state[4].xi.x, 4.0); // (2,3)
+  EXPECT_EQ(contact::tangential_spring_of(store.state[0]).x, 1.0); // (0,1)
+  EXPECT_EQ(contact::tangential_spring_of(store.state[1]).x, 0.0); // (0,2) new
+  EXPECT_EQ(contact::tangential_spring_of(store.state[2]).x, 3.0); // (1,2)
+  EXPECT_EQ(contact::tangential_spring_of(store.state[3]).x, 0.0); // (1,3) new
+  EXPECT_EQ(contact::tangential_spring_of(store.state[4]).x, 4.0); // (2,3)
   EXPECT_EQ(store.touching[1], 0);
   // Each particle lists each of its pairs once, in increasing pair order.
   for (std::uint32_t p = 0; p < 4; ++p) {
@@ -63,7 +63,7 @@ TEST(ContactStore, NoHistoryIsLostAcrossRebuildsInARun) {
     std::size_t seen = 0;
     for (std::size_t k = 0; k < c.size(); ++k) {
       if (!c.touching[k] || c.pairs[k].j != c.pairs[k].i + 1) continue;
-      const double xi = std::abs(c.state[k].xi.x);
+      const double xi = std::abs(contact::tangential_spring_of(c.state[k]).x);
       EXPECT_GT(xi, last[c.pairs[k].i]) << "spring " << c.pairs[k].i << " lost at step " << step;
       last[c.pairs[k].i] = xi;
       ++seen;

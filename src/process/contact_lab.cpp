@@ -1,0 +1,140 @@
+#include "process/contact_lab.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "contact/contact_model.hpp"
+#include "core/diagnostics.hpp"
+
+namespace tamp::process {
+
+namespace {
+
+// The names of a law's state variables, for the CSV header.
+std::vector<std::string> state_names(const contact::Law& law) {
+  return std::visit(
+      [](const auto& p) {
+        using L = typename std::decay_t<decltype(p)>::Law;
+        std::vector<std::string> out;
+        for (const auto n : L::kStateNames) out.emplace_back(n);
+        return out;
+      },
+      law);
+}
+
+std::vector<double> state_values(const contact::LawState& s) {
+  return std::visit(
+      [](const auto& st) {
+        using S = std::decay_t<decltype(st)>;
+        std::vector<double> out;
+        if constexpr (std::is_same_v<S, contact::HertzMindlin::State>) {
+        } else if constexpr (std::is_same_v<S, contact::Luding::State>) {
+          for (const double v : contact::Luding::state_values(st)) out.push_back(v);
+        } else {
+          for (const double v : contact::Eepa::state_values(st)) out.push_back(v);
+        }
+        return out;
+      },
+      s);
+}
+
+} // namespace
+
+LabResult run_contact_lab(const io::Model& model, std::ostream& csv) {
+  if (!model.contact_test) throw RunError("the case file has no [contact_test] section");
+  const io::ContactTest& t = *model.contact_test;
+  const std::size_t nm = model.materials.size();
+  const contact::ContactModel& law =
+      model.models[static_cast<std::size_t>(model.model_of_pair[t.a * nm + t.b])];
+  const double r = 0.5 * t.diameter;
+  const double m = model.materials[t.a].elastic.density * (4.0 / 3.0) * M_PI * r * r * r;
+  const double r_eff = t.wall ? r : 0.5 * r; // R* = R_i R_j/(R_i + R_j); a wall: R_i
+  const double m_eff = t.wall ? m : 0.5 * m;
+
+  // The state of a law that is not the one in use is never read: a value-initialised LawState
+  // means "fresh contact" to every law.
+  contact::LawState state = std::visit(
+      [](const auto& p) -> contact::LawState {
+        return typename std::decay_t<decltype(p)>::Law::State{};
+      },
+      law.law);
+  const auto names = state_names(law.law);
+  csv << "time_s,overlap_m,overlap_rate_m_per_s,normal_force_N,tangential_force_N,stiffness_N_per_"
+         "m";
+  for (const auto& n : names) csv << "," << n;
+  csv << "\n";
+
+  LabResult res;
+  res.min_force = std::numeric_limits<double>::infinity();
+  res.max_force = -std::numeric_limits<double>::infinity();
+  double time = 0.0, overlap = 0.0, last_fn = 0.0;
+  auto step = [&](double delta, double rate) {
+    contact::ContactForce f{};
+    if (delta > 0.0) {
+      contact::Kinematics k;
+      k.overlap = delta;
+      k.overlap_rate = rate;
+      k.normal = {0.0, 0.0, 1.0};
+      k.v_tangential = {t.tangential_rate, 0.0, 0.0};
+      k.r_eff = r_eff;
+      k.m_eff = m_eff;
+      k.dt = t.dt;
+      const auto [force, next] = contact::evaluate(law, state, k);
+      f = force;
+      state = next;
+    } else {
+      state = std::visit(
+          [](const auto& p) -> contact::LawState {
+            return typename std::decay_t<decltype(p)>::Law::State{};
+          },
+          law.law); // the contact opened: its history is deleted
+    }
+    // Work done on the contact (trapezoid in overlap): the energy the contact absorbed.
+    res.dissipated += 0.5 * (f.normal + last_fn) * (delta - overlap);
+    last_fn = f.normal;
+    overlap = delta;
+    csv << fmt::format("{:.9g},{:.12g},{:.9g},{:.12g},{:.12g},{:.9g}", time, delta, rate, f.normal,
+                       norm(f.tangential), f.stiffness);
+    for (const double v : state_values(state)) csv << fmt::format(",{:.12g}", v);
+    csv << "\n";
+    res.max_force = std::max(res.max_force, f.normal);
+    res.min_force = std::min(res.min_force, f.normal);
+    ++res.rows;
+    return f.normal;
+  };
+
+  if (!t.path.empty()) {
+    for (const auto& seg : t.path) {
+      const double dir = seg.overlap >= overlap ? 1.0 : -1.0;
+      const std::size_t max_steps = 100000000;
+      for (std::size_t k = 0; k < max_steps; ++k) {
+        if (dir * (seg.overlap - overlap) <= 0.0) break;
+        const double next = dir > 0 ? std::min(seg.overlap, overlap + seg.rate * t.dt)
+                                    : std::max(seg.overlap, overlap - seg.rate * t.dt);
+        time += t.dt;
+        step(next, dir * seg.rate);
+      }
+    }
+    return res;
+  }
+  // Head-on collision of the relative coordinate: m* d^2(delta)/dt^2 = -F_n, velocity Verlet.
+  const double v0 = *t.collision;
+  double v = v0, a = 0.0;
+  bool touched = false;
+  for (std::size_t k = 0; k < 100000000; ++k) {
+    v += 0.5 * t.dt * a;
+    const double next = overlap + v * t.dt;
+    time += t.dt;
+    const double fn = step(next, v);
+    a = -fn / m_eff;
+    v += 0.5 * t.dt * a;
+    if (next > 0.0) touched = true;
+    if (touched && next <= 0.0) break;
+  }
+  res.restitution = -v / v0;
+  return res;
+}
+
+} // namespace tamp::process
