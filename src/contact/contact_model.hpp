@@ -48,6 +48,37 @@ inline std::pair<ContactForce, LawState> evaluate(const ContactModel& m, const L
       m.law);
 }
 
+namespace detail {
+template <std::size_t I>
+[[gnu::always_inline]] inline ContactForce commit_alternative(const ContactModel& m, LawState& s,
+                                                              const Kinematics& k) noexcept {
+  using P = std::variant_alternative_t<I, Law>;
+  using State = typename P::Law::State;
+  const P& p = *std::get_if<I>(&m.law);
+  State* own = std::get_if<State>(&s);
+  if (!own) own = &s.emplace<State>(); // a fresh contact of this law
+  const auto [f, next] = evaluate(p, *own, k);
+  *own = next;
+  return f;
+}
+} // namespace detail
+
+// The engine's evaluate-and-commit: the same law functions as evaluate() above, dispatched by a
+// switch that the compiler inlines into the force loop, with the history updated in place (a
+// std::visit returning the whole variant was not inlined and cost 17 % of the die benchmark).
+[[gnu::always_inline]] inline ContactForce evaluate_and_commit(const ContactModel& m, LawState& s,
+                                                               const Kinematics& k) noexcept {
+  static_assert(std::variant_size_v<Law> == 3, "add the new law to this switch");
+  switch (m.law.index()) {
+  case 0:
+    return detail::commit_alternative<0>(m, s, k);
+  case 1:
+    return detail::commit_alternative<1>(m, s, k);
+  default:
+    return detail::commit_alternative<2>(m, s, k);
+  }
+}
+
 // The history as seen from the other body (i and j swapped): the tangential spring is the
 // displacement of j relative to i, so it changes sign; scalar histories do not.
 inline LawState swapped(const LawState& s) noexcept {

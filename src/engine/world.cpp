@@ -190,8 +190,7 @@ void World::compute_pair_forces() {
     kin.dt = dt;
     worst = std::max(worst, overlap / kin.r_eff);
     const contact::ContactModel& model = this->model(p.material[i], p.material[j]);
-    const auto [f, next] = contact::evaluate(model, c.state[k], kin);
-    c.state[k] = next;
+    const contact::ContactForce f = contact::evaluate_and_commit(model, c.state[k], kin);
     c.touching[k] = 1;
     ++touching;
     const Vec3 fj = f.normal * n + f.tangential;
@@ -243,8 +242,7 @@ void World::compute_wall_forces() {
       kin.dt = dt;
       worst = std::max(worst, g.overlap / kin.r_eff);
       const contact::ContactModel& model = this->model(p.material[i], wall.material);
-      const auto [f, next] = contact::evaluate(model, wc.state[i], kin);
-      wc.state[i] = next;
+      const contact::ContactForce f = contact::evaluate_and_commit(model, wc.state[i], kin);
       wc.touching[i] = 1;
       const Vec3 f_wall = f.normal * g.normal + f.tangential;
       wc.force_on_wall[i] = f_wall;
