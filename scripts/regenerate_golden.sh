@@ -4,7 +4,7 @@
 # the commit: tests/system/golden_curve_test.cpp compares against these files.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for pair in hertz_mindlin:die_compaction luding:die_luding eepa:die_eepa; do
+for pair in hertz_mindlin:die_compaction luding:die_luding eepa:die_eepa jkr:die_jkr; do
   law=${pair%%:*} example=${pair##*:}
   build/release/tamp contact "examples/$example.toml" --out "tests/golden/${law}_contact.csv"
 done

@@ -9,14 +9,15 @@
 
 #include "contact/eepa.hpp"
 #include "contact/hertz_mindlin.hpp"
+#include "contact/jkr.hpp"
 #include "contact/luding.hpp"
 #include "contact/rolling/constant_torque.hpp"
 
 namespace tamp::contact {
 
-using Law = std::variant<HertzMindlin::Params, Luding::Params, Eepa::Params>;
+using Law = std::variant<HertzMindlin::Params, Luding::Params, Eepa::Params, Jkr::Params>;
 // A value-initialised LawState (the first alternative) means "no history yet" for every law.
-using LawState = std::variant<HertzMindlin::State, Luding::State, Eepa::State>;
+using LawState = std::variant<HertzMindlin::State, Luding::State, Eepa::State, Jkr::State>;
 static_assert(std::is_trivially_copyable_v<LawState>, "checkpoints copy contact states as bytes");
 
 struct ContactModel {
@@ -31,6 +32,13 @@ struct ContactModel {
         },
         law);
   }
+  // How far apart (> 0, in m) a contact that has formed may be pulled before it breaks: only
+  // cohesive laws (JKR) act beyond contact.
+  double range(double r_eff) const noexcept {
+    if (const auto* j = std::get_if<Jkr::Params>(&law)) return -Jkr::separation(*j, r_eff);
+    return 0.0;
+  }
+  bool acts_beyond_contact() const noexcept { return std::holds_alternative<Jkr::Params>(law); }
   std::string_view keyword() const noexcept {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::Law::kKeyword; }, law);
   }
@@ -68,14 +76,16 @@ template <std::size_t I>
 // std::visit returning the whole variant was not inlined and cost 17 % of the die benchmark).
 [[gnu::always_inline]] inline ContactForce evaluate_and_commit(const ContactModel& m, LawState& s,
                                                                const Kinematics& k) noexcept {
-  static_assert(std::variant_size_v<Law> == 3, "add the new law to this switch");
+  static_assert(std::variant_size_v<Law> == 4, "add the new law to this switch");
   switch (m.law.index()) {
   case 0:
     return detail::commit_alternative<0>(m, s, k);
   case 1:
     return detail::commit_alternative<1>(m, s, k);
-  default:
+  case 2:
     return detail::commit_alternative<2>(m, s, k);
+  default:
+    return detail::commit_alternative<3>(m, s, k);
   }
 }
 
@@ -88,6 +98,12 @@ inline LawState swapped(const LawState& s) noexcept {
         return st;
       },
       s);
+}
+
+// False once a cohesive contact has broken (its law returned a fresh state).
+inline bool still_bonded(const LawState& s) noexcept {
+  if (const auto* j = std::get_if<Jkr::State>(&s)) return j->bonded != 0.0;
+  return true;
 }
 
 inline Vec3 tangential_spring_of(const LawState& s) noexcept {

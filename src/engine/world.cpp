@@ -20,7 +20,9 @@ constexpr std::int64_t kReorderEvery = 20;
 World::World(EngineSettings settings, std::size_t n_materials,
              std::vector<contact::ContactModel> models, std::vector<int> model_of_pair)
     : settings_(settings), n_materials_(n_materials), models_(std::move(models)),
-      model_of_pair_(std::move(model_of_pair)) {}
+      model_of_pair_(std::move(model_of_pair)) {
+  for (const auto& m : models_) cohesive_ = cohesive_ || m.acts_beyond_contact();
+}
 
 void World::add_wall(Wall w) {
   walls.push_back(std::move(w));
@@ -161,7 +163,7 @@ void World::compute_pair_forces() {
     const Vec3 d = p.x[j] - p.x[i];
     const double rsum = p.radius[i] + p.radius[j];
     const double dist2 = norm2(d);
-    if (dist2 >= rsum * rsum) {
+    auto open_pair = [&] {
       // An open pair's slot is kept zeroed, so only a pair that just opened needs writing.
       if (c.touching[k]) {
         c.touching[k] = 0;
@@ -171,6 +173,12 @@ void World::compute_pair_forces() {
         c.torque_j[k] = {};
         c.normal_force[k] = 0.0;
       }
+    };
+    // Apart: open, unless a cohesive contact (JKR) still holds the surfaces within its range.
+    if (dist2 >= rsum * rsum &&
+        !(c.touching[k] && cohesive_ &&
+          this->model(p.material[i], p.material[j]).acts_beyond_contact())) {
+      open_pair();
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -191,6 +199,10 @@ void World::compute_pair_forces() {
     worst = std::max(worst, overlap / kin.r_eff);
     const contact::ContactModel& model = this->model(p.material[i], p.material[j]);
     const contact::ContactForce f = contact::evaluate_and_commit(model, c.state[k], kin);
+    if (overlap <= 0.0 && !contact::still_bonded(c.state[k])) { // pulled beyond the range
+      open_pair();
+      continue;
+    }
     c.touching[k] = 1;
     ++touching;
     const Vec3 fj = f.normal * n + f.tangential;
@@ -219,7 +231,9 @@ void World::compute_wall_forces() {
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
-      if (!g.touching) {
+      const bool held = !g.touching && wc.touching[i] && cohesive_ &&
+                        this->model(p.material[i], wall.material).acts_beyond_contact();
+      if (!g.touching && !held) {
         if (wc.touching[i]) {
           wc.touching[i] = 0;
           wc.state[i] = {};
@@ -243,6 +257,13 @@ void World::compute_wall_forces() {
       worst = std::max(worst, g.overlap / kin.r_eff);
       const contact::ContactModel& model = this->model(p.material[i], wall.material);
       const contact::ContactForce f = contact::evaluate_and_commit(model, wc.state[i], kin);
+      if (held && !contact::still_bonded(wc.state[i])) {
+        wc.touching[i] = 0;
+        wc.state[i] = {};
+        wc.force_on_wall[i] = {};
+        wc.normal_force[i] = 0.0;
+        continue;
+      }
       wc.touching[i] = 1;
       const Vec3 f_wall = f.normal * g.normal + f.tangential;
       wc.force_on_wall[i] = f_wall;

@@ -101,6 +101,7 @@ private:
   std::int64_t rebuilds_ = 0;
   std::size_t touching_pairs_ = 0;
   double max_overlap_ratio_ = 0.0; // of the last force evaluation
+  bool cohesive_ = false;          // some law acts beyond contact (JKR): open pairs are checked
   double max_speed2_ = 0.0;        // of the last step
 };
 

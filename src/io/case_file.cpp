@@ -21,7 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kReferenceOverlap = 0.1;
 
 const std::vector<std::string> kStageNames = {"fill", "settle", "press", "hold", "release"};
-const std::vector<std::string> kLawNames = {"hertz_mindlin", "luding", "eepa"};
+const std::vector<std::string> kLawNames = {"hertz_mindlin", "luding", "eepa", "jkr"};
 
 std::string list(const std::vector<std::string>& v) {
   std::string out;
@@ -219,7 +219,8 @@ private:
                   fmt::format("unknown contact law '{}'{}", *law, suggestion(*law, kLawNames)));
       }
       // Hertz-Mindlin has the Mindlin spring; the hysteretic laws a linear spring (Walton-Braun).
-      const std::string tangential = cp.normal == "hertz_mindlin" ? "mindlin" : "linear";
+      const std::string tangential =
+          cp.normal == "hertz_mindlin" || cp.normal == "jkr" ? "mindlin" : "linear";
       if (const auto tan = r.string("tangential", Need::optional); tan && *tan != tangential)
         r.error("tangential", fmt::format("the tangential law of '{}' is '{}', got '{}'", cp.normal,
                                           tangential, *tan));
@@ -295,6 +296,27 @@ private:
     const toml::table* t = r.table(cp.normal, Need::required);
     if (!t) return std::nullopt;
     TableReader L(*t, path + "." + cp.normal, file_, diag_);
+    if (cp.normal == "jkr") {
+      contact::Jkr::Params p;
+      p.e_eff = contact::effective_youngs_modulus(ma, mb);
+      p.g_eff = contact::effective_shear_modulus(ma, mb);
+      p.gamma = L.quantity("surface_energy", Dimension::surface_energy, Need::required,
+                           Bounds::non_negative())
+                    .value_or(0.0);
+      if (const auto f = L.string("friction_limit", Need::optional)) {
+        if (*f == "edem")
+          p.friction_limit = contact::JkrFrictionLimit::edem;
+        else if (*f == "lammps")
+          p.friction_limit = contact::JkrFrictionLimit::lammps;
+        else
+          L.error("friction_limit", fmt::format("expected 'edem' or 'lammps', got '{}'", *f));
+      }
+      p.beta = beta;
+      p.friction = cp.friction;
+      p.coulomb_limit = cp.coulomb_limit;
+      L.finish();
+      return p;
+    }
     if (cp.normal == "luding") {
       contact::Luding::Params p;
       p.k1 = L.quantity("k1", Dimension::stiffness, Need::required, Bounds::positive()).value_or(1);
@@ -651,7 +673,20 @@ private:
     }
     if (!diag_.ok()) return;
     const double r = 0.5 * powder_diameter();
-    if (s.skin == 0.0) s.skin = 0.2 * r;
+    const bool skin_given = s.skin > 0.0;
+    if (!skin_given) s.skin = 0.2 * r;
+    // A cohesive contact must stay in the neighbour list while it is stretched: skin > 2 x range.
+    double range = 0.0;
+    for (const auto& cm : model_.models) range = std::max({range, cm.range(0.5 * r), cm.range(r)});
+    if (s.skin < 2.0 * range) {
+      if (skin_given)
+        diag_.error(file_, 0, "simulation.skin",
+                    fmt::format("the skin {:g} m is shorter than twice the JKR separation distance "
+                                "{:g} m: cohesive contacts would be lost",
+                                s.skin, range));
+      else
+        s.skin = 2.0 * range;
+    }
     // The time step: a fraction of the Rayleigh time, and below every law's critical step at a
     // strongly compacted overlap.
     const Material& pm = model_.materials[model_.powder.material];
@@ -762,6 +797,13 @@ std::string describe_law(const contact::Law& law) {
           "# derived: |beta| = {:.6g}\n\n",
           p.k1, p.k2_max, p.kc, p.phi_f, p.f0, p.kt_ratio,
           p.damping == contact::DampingStiffness::k1 ? "k1" : "branch", p.beta);
+    }
+    std::string operator()(const contact::Jkr::Params& p) const {
+      return fmt::format(
+          "tangential = \"mindlin\"\njkr = {{ surface_energy = {:g}, friction_limit = "
+          "\"{}\" }}\n# derived: E* = {:.6g} Pa, G* = {:.6g} Pa, |beta| = {:.6g}\n\n",
+          p.gamma, p.friction_limit == contact::JkrFrictionLimit::edem ? "edem" : "lammps", p.e_eff,
+          p.g_eff, p.beta);
     }
     std::string operator()(const contact::Eepa::Params& p) const {
       return fmt::format(

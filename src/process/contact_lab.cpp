@@ -29,12 +29,13 @@ std::vector<double> state_values(const contact::LawState& s) {
       [](const auto& st) {
         using S = std::decay_t<decltype(st)>;
         std::vector<double> out;
-        if constexpr (std::is_same_v<S, contact::HertzMindlin::State>) {
-        } else if constexpr (std::is_same_v<S, contact::Luding::State>) {
-          for (const double v : contact::Luding::state_values(st)) out.push_back(v);
-        } else {
-          for (const double v : contact::Eepa::state_values(st)) out.push_back(v);
-        }
+        auto add = [&](const auto& values) {
+          for (const double v : values) out.push_back(v);
+        };
+        if constexpr (std::is_same_v<S, contact::Luding::State>)
+          add(contact::Luding::state_values(st));
+        if constexpr (std::is_same_v<S, contact::Eepa::State>) add(contact::Eepa::state_values(st));
+        if constexpr (std::is_same_v<S, contact::Jkr::State>) add(contact::Jkr::state_values(st));
         return out;
       },
       s);
@@ -72,7 +73,9 @@ LabResult run_contact_lab(const io::Model& model, std::ostream& csv) {
   double time = 0.0, overlap = 0.0, last_fn = 0.0;
   auto step = [&](double delta, double rate) {
     contact::ContactForce f{};
-    if (delta > 0.0) {
+    // A cohesive contact (JKR) that has formed acts at negative overlaps until it breaks.
+    const bool held = law.acts_beyond_contact() && contact::still_bonded(state);
+    if (delta > 0.0 || held) {
       contact::Kinematics k;
       k.overlap = delta;
       k.overlap_rate = rate;

@@ -42,6 +42,9 @@ std::string references_of(const std::string& law) {
   if (law == "luding")
     return "S. Luding, Granular Matter 10 (2008) 235, doi:10.1007/s10035-008-0099-x; O. Walton, R. "
            "Braun, J. Rheol. 30 (1986) 949";
+  if (law == "jkr")
+    return "K.L. Johnson, K. Kendall, A.D. Roberts, Proc. R. Soc. Lond. A 324 (1971) 301, "
+           "doi:10.1098/rspa.1971.0141; EDEM Hertz-Mindlin with JKR";
   if (law == "eepa")
     return "J.P. Morrissey, PhD thesis, Univ. of Edinburgh (2013); S.C. Thakur et al., Granular "
            "Matter 16 (2014) 383; EDEM EEPA (with reconstructed adhesion, see docs/laws/eepa.md)";

@@ -51,4 +51,5 @@ TEST_P(GoldenCurve, LabOutputMatchesTheStoredCurve) {
 INSTANTIATE_TEST_SUITE_P(Laws, GoldenCurve,
                          ::testing::Values(std::pair{"hertz_mindlin", "die_compaction"},
                                            std::pair{"luding", "die_luding"},
-                                           std::pair{"eepa", "die_eepa"}));
+                                           std::pair{"eepa", "die_eepa"},
+                                           std::pair{"jkr", "die_jkr"}));
