@@ -77,8 +77,7 @@ struct Jkr {
 
   // The Hertz stiffness at the reference overlap, or the JKR tangent stiffness near the break,
   // whichever is stiffer: close to delta_c the contact radius changes fast with delta (the fixed-
-  // grip instability is only 0.35 % beyond), and a step chosen from the Hertz stiffness alone let
-  // a cohesive die run blow up.
+  // grip instability is only 0.35 % beyond), so the tangent stiffness there is checked too.
   static double critical_dt(const Params& p, double m_eff, double r_eff, double overlap) noexcept {
     double k = 2.0 * p.e_eff * std::sqrt(r_eff * overlap);
     if (p.gamma > 0.0) {
