@@ -211,6 +211,7 @@ public:
     engine::WallMotion motion;
     motion.kind = engine::WallMotion::Kind::velocity;
     motion.velocity = spec_.velocity;
+    start_force_ = std::max(upper(c).force.z, 0.0);
     upper(c).set_motion(std::move(motion), c.world.time());
     free_since_ = -1.0;
   }
@@ -231,17 +232,23 @@ public:
     }
     return false;
   }
+  // Mostly the unloading of the punch (force falling from its value at the start), then the
+  // unloaded_time with no contact.
   double progress(const StageContext& c) const override {
-    if (free_since_ < 0) return 0.5 * elapsed(c) / spec_.max_duration;
-    return 0.5 + 0.5 * (c.world.time() - free_since_) / spec_.unloaded_time;
+    if (free_since_ < 0) {
+      const double unloaded =
+          start_force_ > 0 ? 1.0 - std::max(upper_force(c), 0.0) / start_force_ : 0.0;
+      return 0.9 * std::clamp(unloaded, 0.0, 1.0);
+    }
+    return 0.9 + 0.1 * (c.world.time() - free_since_) / spec_.unloaded_time;
   }
   std::string ended_by() const override { return ended_by_; }
   void save(BinaryWriter& out) const override {
-    out.put(free_since_);
+    out.put(free_since_), out.put(start_force_);
     out.put_string(ended_by_);
   }
   void load(BinaryReader& in) override {
-    in.get(free_since_);
+    in.get(free_since_), in.get(start_force_);
     ended_by_ = in.get_string();
   }
 
@@ -251,8 +258,9 @@ private:
     hold_wall_here(upper(c), c.world.time());
     return true;
   }
+  static double upper_force(const StageContext& c) { return c.world.walls[c.die.upper].force.z; }
   io::ReleaseStage spec_;
-  double free_since_ = -1.0;
+  double free_since_ = -1.0, start_force_ = 0.0;
   std::string ended_by_;
 };
 
