@@ -48,3 +48,9 @@ add_test(NAME python.law_examples
                  ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/examples)
 set_tests_properties(python.law_examples PROPERTIES LABELS "slow;example"
                                                     FIXTURES_REQUIRED example_runs)
+# The workflow examples show their physics: ejection, a diametral failure, a rising flow function.
+add_test(NAME python.workflow_examples
+         COMMAND ${TAMP_PY} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_workflow_examples.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/examples)
+set_tests_properties(python.workflow_examples PROPERTIES LABELS "slow;example"
+                                                         FIXTURES_REQUIRED example_runs)

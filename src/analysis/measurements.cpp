@@ -22,6 +22,21 @@ double bed_top(const engine::ParticleStore& p) {
   return top;
 }
 
+double compact_radius(const engine::ParticleStore& p) {
+  const std::size_t n = p.size();
+  if (n == 0) return 0.0;
+  auto volume = [&](std::size_t i) { return p.radius[i] * p.radius[i] * p.radius[i]; };
+  const Vec3 first = engine::deterministic_sum<Vec3>(n, [&](std::size_t i) {
+    return Vec3{volume(i) * p.x[i].x, volume(i) * p.x[i].y, volume(i)};
+  });
+  const double cx = first.x / first.z, cy = first.y / first.z;
+  const Vec3 second = engine::deterministic_sum<Vec3>(n, [&](std::size_t i) {
+    const double dx = p.x[i].x - cx, dy = p.x[i].y - cy;
+    return Vec3{volume(i) * (dx * dx + dy * dy), volume(i) * p.radius[i], 0.0};
+  });
+  return std::sqrt(2.0 * second.x / first.z) + second.y / first.z;
+}
+
 double potential_energy(const engine::World& w, double z_ref) {
   const auto& p = w.particles;
   const Vec3 g = w.settings().gravity;
@@ -54,6 +69,8 @@ Measurements measure(const engine::World& world, const DieWalls& die, double sol
   m.potential_energy = potential_energy(world, m.lower_z);
   m.contacts = world.touching_pairs();
   for (const auto& w : walls) m.wall_contacts += w.contacts;
+  if (die.platens[0] != DieWalls::none)
+    m.platen_force = 0.5 * (walls[die.platens[1]].force.x - walls[die.platens[0]].force.x);
   m.coordination = n > 0 ? 2.0 * static_cast<double>(m.contacts) / static_cast<double>(n) : 0.0;
   return m;
 }

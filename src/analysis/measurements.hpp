@@ -9,8 +9,11 @@ namespace tamp::analysis {
 
 // Which walls of the world form the die.
 struct DieWalls {
+  static constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t lower = 0, die = 0, upper = 0;
-  double radius = 0.0; // [m]
+  std::size_t platens[2] = {none, none}; // of a diametral (Brazilian) test, if the case has one
+  double radius = 0.0;                   // [m]
+  double top = 0.0;                      // height of the die's rim [m]
   double punch_area() const noexcept { return 3.14159265358979323846 * radius * radius; }
 };
 
@@ -28,10 +31,15 @@ struct Measurements {
   std::size_t contacts = 0;      // particle-particle contacts
   std::size_t wall_contacts = 0; // particle-wall contacts (all walls)
   double coordination = 0.0;     // 2 x particle-particle contacts / particles
+  double platen_force = 0.0;     // diametral test: mean force of the compact on its platens [N]
 };
 
 double solid_volume(const engine::ParticleStore& p);
 double bed_top(const engine::ParticleStore& p); // max(z + r) [m]
+// The compact's radius about its own vertical centroid axis: sqrt(2 <d^2>) + <r>, volume-weighted
+// (for centres filling a cylinder of radius R - r uniformly, R). A measure of its width that one
+// stray particle does not move, for the radial recovery as a ratio of two states [m].
+double compact_radius(const engine::ParticleStore& p);
 double potential_energy(const engine::World& w, double z_ref);
 
 Measurements measure(const engine::World& world, const DieWalls& die, double solid_volume);

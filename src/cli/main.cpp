@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -11,6 +12,7 @@
 #include "io/case_file.hpp"
 #include "process/contact_lab.hpp"
 #include "process/simulation.hpp"
+#include "process/sweep.hpp"
 #include "tamp/version.hpp"
 
 namespace {
@@ -18,9 +20,31 @@ namespace {
 constexpr int kInputError = 2;
 constexpr int kRunError = 3;
 
+int sweep_command(const tamp::io::Model& model, const tamp::process::RunOptions& opts) {
+  const auto points = tamp::process::run_sweep(model, opts);
+  const auto& sw = *model.sweep;
+  const std::string dir = opts.out_dir.empty() ? model.output.dir : opts.out_dir;
+  fmt::print("tamp {}: sweep of process[{}].{} over {} points\n", tamp::kVersion, sw.stage, sw.key,
+             points.size());
+  for (const auto& p : points) {
+    fmt::print("  {:.4g}: peak punch pressure {:.4g} Pa, max relative density {:.4f}", p.value,
+               p.peak_pressure, p.max_relative_density);
+    for (const auto& [name, v] : p.results)
+      if (name.ends_with("unconfined_yield_strength_Pa") || name.ends_with("tensile_strength_Pa"))
+        fmt::print(", {} {:.4g}", name.substr(name.rfind('.') + 1), v);
+    fmt::print("\n");
+  }
+  fmt::print("  results in {}/ (sweep.csv{}, point_NN/)\n", dir,
+             std::filesystem::exists(std::filesystem::path(dir) / "flow_function.csv")
+                 ? ", flow_function.csv"
+                 : "");
+  return 0;
+}
+
 int run_command(const std::string& case_path, const tamp::process::RunOptions& opts) {
   const tamp::io::Model model = tamp::io::load_case(case_path);
   for (const auto& w : model.warnings) fmt::print(stderr, "warning: {}\n", w);
+  if (model.sweep) return sweep_command(model, opts);
   const auto s = tamp::process::run_case(model, opts);
   fmt::print("tamp {}: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s)\n",
              tamp::kVersion, s.particles, s.steps, s.wall_clock, s.particle_steps_per_second);

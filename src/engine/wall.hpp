@@ -1,9 +1,12 @@
 #pragma once
 // Walls: contact partners with infinite radius and mass, acted on by the same laws as particle
-// pairs. A plane (optionally limited to a disc, for punches) or the inner surface of a cylinder
-// (the die). Walls move by translation along z: fixed, at a constant velocity, or along a
-// position-time table. Every wall reports the force the particles exert on it.
+// pairs. A plane (optionally limited to a disc, for punches and platens) or the inner surface of a
+// cylinder (the die, open at its top rim). Walls move by translation along their axis: fixed, at
+// a constant velocity, or along a position-time table. Every wall reports the force the particles
+// exert on it. A wall can be taken out (the die wall removed for an unconfined test).
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "core/table1d.hpp"
@@ -16,23 +19,24 @@ enum class WallShape { plane, cylinder_inner };
 struct WallMotion {
   enum class Kind { fixed, velocity, table };
   Kind kind = Kind::fixed;
-  double velocity = 0.0; // dz/dt [m/s], for Kind::velocity
-  Table1D table;         // displacement along z [m] versus time since start [s], for Kind::table
+  double velocity = 0.0; // ds/dt along the wall's axis [m/s], for Kind::velocity
+  Table1D table; // displacement along the axis [m] versus time since start [s], for Kind::table
   double start_time = 0.0;
-  double start_z = 0.0;
+  double start_position = 0.0; // position along the axis at start_time [m]
+  Vec3 base;                   // the wall's point less its position along the axis
 
-  double z(double t) const noexcept {
+  double position(double t) const noexcept {
     switch (kind) {
     case Kind::fixed:
-      return start_z;
+      return start_position;
     case Kind::velocity:
-      return start_z + velocity * (t - start_time);
+      return start_position + velocity * (t - start_time);
     case Kind::table:
-      return start_z + table(t - start_time);
+      return start_position + table(t - start_time);
     }
-    return start_z;
+    return start_position;
   }
-  double vz(double t) const noexcept {
+  double speed(double t) const noexcept {
     switch (kind) {
     case Kind::fixed:
       return 0.0;
@@ -50,13 +54,17 @@ struct Wall {
   WallShape shape = WallShape::plane;
   std::uint16_t material = 0;
   // plane: the particle side is where dot(x - point, inward) > 0; disc_radius > 0 limits the
-  // plane to a disc about `point` (a punch face). cylinder_inner: axis along z through point.
+  // plane to a disc about `point` (a punch face). cylinder_inner: axis along z through point,
+  // open above `top` (the die's rim, a circle the particles can touch).
   Vec3 point;
   Vec3 inward{0.0, 0.0, 1.0};
   double disc_radius = 0.0;
-  double radius = 0.0; // cylinder radius [m]
+  double radius = 0.0;                                  // cylinder radius [m]
+  double top = std::numeric_limits<double>::infinity(); // cylinder rim height [m]
+  Vec3 axis{0.0, 0.0, 1.0};                             // direction of motion (unit)
   WallMotion motion;
-  double vz = 0.0; // current velocity [m/s]
+  double speed = 0.0; // current velocity along the axis [m/s]
+  bool active = true; // an inactive wall touches nothing (a die wall taken away)
 
   // Measured at every force evaluation.
   Vec3 force;                    // total force of the particles on the wall [N]
@@ -66,16 +74,20 @@ struct Wall {
   // upper bound of the bed's (springs in series), which sets a pressure servo's gain.
   double stiffness_sum = 0.0;
 
+  double position() const noexcept { return dot(point, axis); }
+  Vec3 velocity() const noexcept { return speed * axis; }
+  // point = base + position * axis: exact for an axis along z (point.z is the position itself).
   void move_to(double t) noexcept {
-    point.z = motion.z(t);
-    vz = motion.vz(t);
+    point = motion.base + motion.position(t) * axis;
+    speed = motion.speed(t);
   }
   // Starts a new motion at time t from the current position.
   void set_motion(WallMotion m, double t) {
     m.start_time = t;
-    m.start_z = point.z;
+    m.start_position = position();
+    m.base = point - m.start_position * axis;
     motion = std::move(m);
-    vz = motion.vz(t);
+    speed = motion.speed(t);
   }
 };
 
@@ -100,11 +112,20 @@ inline WallGap wall_gap(const Wall& w, const Vec3& x, double r) noexcept {
   } else {
     const double dx = x.x - w.point.x, dy = x.y - w.point.y;
     const double rho = std::sqrt(dx * dx + dy * dy);
-    g.overlap = r + rho - w.radius;
-    if (rho > 0.0)
-      g.normal = {dx / rho, dy / rho, 0.0};
-    else
-      g.normal = {1.0, 0.0, 0.0}; // on the axis: only possible for a particle wider than the die
+    const Vec3 radial = rho > 0.0 ? Vec3{dx / rho, dy / rho, 0.0}
+                                  : Vec3{1.0, 0.0, 0.0}; // on the axis: no preferred direction
+    if (x.z <= w.top) {
+      g.overlap = r + rho - w.radius;
+      g.normal = radial;
+    } else {
+      // Above the rim the particle can only touch the rim's circle (an ejected compact sliding
+      // out of the die): the contact is with the circle's nearest point.
+      const Vec3 rim{w.point.x + w.radius * radial.x, w.point.y + w.radius * radial.y, w.top};
+      const Vec3 d = rim - x;
+      const double dist = std::sqrt(norm2(d));
+      g.overlap = r - dist;
+      g.normal = dist > 0.0 ? (1.0 / dist) * d : radial;
+    }
   }
   g.touching = g.overlap > 0.0;
   return g;

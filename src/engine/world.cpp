@@ -229,10 +229,14 @@ void World::compute_wall_forces() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
     WallContacts& wc = wall_contacts_[w];
-    const Vec3 v_wall{0.0, 0.0, wall.vz};
+    const Vec3 v_wall = wall.velocity();
     double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
+      if (!wall.active) { // a wall taken away lets go of everything, bonds included
+        if (wc.touching[i]) wc.open(i);
+        continue;
+      }
       const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
       const bool held = !g.touching && wc.touching[i] && cohesive_ &&
                         this->model(p.material[i], wall.material).acts_beyond_contact();

@@ -14,7 +14,8 @@ void save_motion(BinaryWriter& out, const WallMotion& m) {
   out.put_vector(m.table.x());
   out.put_vector(m.table.y());
   out.put(m.start_time);
-  out.put(m.start_z);
+  out.put(m.start_position);
+  out.put(m.base);
 }
 
 void load_motion(BinaryReader& in, WallMotion& m) {
@@ -25,7 +26,8 @@ void load_motion(BinaryReader& in, WallMotion& m) {
   in.get_vector(y);
   m.table = Table1D(std::move(x), std::move(y));
   in.get(m.start_time);
-  in.get(m.start_z);
+  in.get(m.start_position);
+  in.get(m.base);
 }
 
 } // namespace
@@ -42,7 +44,8 @@ void World::save(BinaryWriter& out) const {
     const Wall& wall = walls[w];
     out.put_string(wall.name);
     out.put(wall.point);
-    out.put(wall.vz);
+    out.put(wall.speed);
+    out.put(wall.active);
     save_motion(out, wall.motion);
     out.put(wall.force);
     out.put(wall.normal_force_sum);
@@ -84,7 +87,8 @@ void World::load(BinaryReader& in) {
       throw RunError(
           fmt::format("the checkpoint's wall '{}' is '{}' in the case", name, wall.name));
     in.get(wall.point);
-    in.get(wall.vz);
+    in.get(wall.speed);
+    in.get(wall.active);
     load_motion(in, wall.motion);
     in.get(wall.force);
     in.get(wall.normal_force_sum);

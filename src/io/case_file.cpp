@@ -22,7 +22,8 @@ constexpr double kPi = 3.14159265358979323846;
 // strongly compacted contact. Hertz stiffness grows with sqrt(overlap).
 constexpr double kReferenceOverlap = 0.1;
 
-const std::vector<std::string> kStageNames = {"fill", "settle", "press", "hold", "release"};
+const std::vector<std::string> kStageNames = {
+    "fill", "settle", "press", "hold", "release", "eject", "relax", "diametral", "unconfined"};
 const std::vector<std::string> kLawNames = {"hertz_mindlin",  "luding",    "eepa",     "jkr",
                                             "so_equilibrium", "storakers", "tabulated"};
 
@@ -83,6 +84,7 @@ public:
     const toml::array* process = top.array("process", Need::required);
     const toml::table* output = top.table("output", Need::optional);
     const toml::table* lab = top.table("contact_test", Need::optional);
+    const toml::table* sweep = top.table("sweep", Need::optional);
     top.finish();
 
     if (mats) parse_materials(*mats);
@@ -92,7 +94,9 @@ public:
     if (process) parse_process(*process, top.line_of("process"));
     parse_output(output);
     parse_simulation(sim); // the time-step check needs the powder and the laws
+    resolve_stop_deceleration();
     if (lab && diag_.ok()) parse_contact_test(*lab);
+    if (sweep && diag_.ok()) parse_sweep(*sweep);
     if (!diag_.ok()) throw InputError(diag_);
     return std::move(model_);
   }
@@ -846,6 +850,50 @@ private:
             r.quantity("max_duration", Dimension::time, Need::optional, Bounds::positive())
                 .value_or(rel.max_duration);
         st.spec = rel;
+      } else if (*name == "eject") {
+        EjectStage e;
+        e.velocity = r.quantity("velocity", Dimension::velocity, Need::required, Bounds::positive())
+                         .value_or(0);
+        // The upper punch only has to keep ahead of the rising compact.
+        e.upper_velocity =
+            r.quantity("upper_velocity", Dimension::velocity, Need::optional, Bounds::positive())
+                .value_or(2.0 * e.velocity);
+        // 0 until resolve_stop_deceleration(), which needs the gravity of [simulation].
+        e.stop_deceleration = r.quantity("stop_deceleration", Dimension::acceleration,
+                                         Need::optional, Bounds::positive())
+                                  .value_or(0.0);
+        st.spec = e;
+      } else if (*name == "relax") {
+        RelaxStage x;
+        x.duration =
+            r.quantity("duration", Dimension::time, Need::required, Bounds::positive()).value_or(0);
+        st.spec = x;
+      } else if (*name == "diametral") {
+        DiametralStage test;
+        test.velocity =
+            r.quantity("velocity", Dimension::velocity, Need::required, Bounds::positive())
+                .value_or(0);
+        test.end_fraction = r.quantity("end_fraction", Dimension::dimensionless, Need::optional,
+                                       Bounds{0.0, 1.0, true, true})
+                                .value_or(test.end_fraction);
+        test.max_strain = r.quantity("max_strain", Dimension::dimensionless, Need::optional,
+                                     Bounds{0.0, 1.0, true, false})
+                              .value_or(test.max_strain);
+        test.platen_material = model_.die.punch_material;
+        if (const auto m = r.string("platen_material", Need::optional))
+          test.platen_material = material_index(r, "platen_material", *m).value_or(0);
+        st.spec = test;
+      } else if (*name == "unconfined") {
+        UnconfinedStage u;
+        u.velocity = r.quantity("velocity", Dimension::velocity, Need::required, Bounds::positive())
+                         .value_or(0);
+        u.end_fraction = r.quantity("end_fraction", Dimension::dimensionless, Need::optional,
+                                    Bounds{0.0, 1.0, true, true})
+                             .value_or(u.end_fraction);
+        u.max_strain = r.quantity("max_strain", Dimension::dimensionless, Need::optional,
+                                  Bounds{0.0, 1.0, true, false})
+                           .value_or(u.max_strain);
+        st.spec = u;
       } else {
         // The other keys of an unknown stage cannot be checked: report the stage name only.
         r.error("stage",
@@ -869,7 +917,99 @@ private:
     if (!from_file && !model_.stages.empty() && model_.stages.front().name != "fill")
       diag_.error(file_, model_.stages.front().line, "process[0].stage",
                   "the first stage must be 'fill' (or give powder.packing_file)");
+    check_stage_order();
     check_fill_fits();
+    check_press_targets();
+  }
+
+  // A process must make sense as a sequence before it runs: a punch can only hold or release a
+  // bed it pressed, a compact is ejected once the upper punch has let go of it, and the tests of
+  // an ejected compact come after its ejection.
+  void check_stage_order() {
+    bool pressed = false, loaded = false, ejected = false;
+    std::string broken;    // the test that broke the compact
+    std::string last_load; // the stage that left the upper punch on the compact
+    for (std::size_t s = 0; s < model_.stages.size(); ++s) {
+      const Stage& st = model_.stages[s];
+      const std::string key = fmt::format("process[{}].stage", s);
+      auto refuse = [&](const std::string& why) {
+        diag_.error(file_, st.line, key, fmt::format("'{}' {}", st.name, why));
+      };
+      const std::string& n = st.name;
+      if (ejected && (n == "press" || n == "hold" || n == "release" || n == "eject")) {
+        refuse("comes after 'eject': the compact is out of the die");
+        continue;
+      }
+      if (!broken.empty() && n != "settle") {
+        refuse(fmt::format("comes after '{}': the compact is broken", broken));
+        continue;
+      }
+      if (n == "press") {
+        pressed = loaded = true;
+        last_load = fmt::format("process[{}] ('press')", s);
+      } else if (n == "hold") {
+        if (!pressed) refuse("needs a 'press' before it: there is nothing to hold");
+        if (!loaded) refuse("comes after a 'release': the punch no longer touches the compact");
+        last_load = fmt::format("process[{}] ('hold')", s);
+      } else if (n == "release") {
+        if (!pressed) refuse("needs a 'press' before it: there is nothing to release");
+        loaded = false;
+      } else if (n == "eject") {
+        if (!pressed)
+          refuse("needs a 'press' (and a 'release') before it: there is no compact to eject");
+        else if (loaded)
+          refuse(fmt::format("needs a 'release' before it: the upper punch still rests on the "
+                             "compact after {}",
+                             last_load));
+        ejected = true;
+      } else if (n == "relax" || n == "diametral") {
+        if (!ejected) refuse("needs an 'eject' before it: it tests the compact outside the die");
+        if (n == "diametral") broken = n;
+      } else if (n == "unconfined") {
+        if (ejected)
+          refuse("comes after 'eject': it compresses the consolidated column standing on the "
+                 "lower punch, in place of the die wall");
+        else if (!pressed)
+          refuse("needs a 'press' (the consolidation) and a 'release' before it");
+        else if (loaded)
+          refuse(fmt::format("needs a 'release' before it: the consolidation load is still on "
+                             "the column after {}",
+                             last_load));
+        broken = n;
+      }
+    }
+  }
+
+  // An ejection ends with the punch decelerating at half of gravity unless told otherwise.
+  void resolve_stop_deceleration() {
+    const double g = std::sqrt(norm2(model_.simulation.gravity));
+    for (std::size_t s = 0; s < model_.stages.size(); ++s) {
+      auto* e = std::get_if<EjectStage>(&model_.stages[s].spec);
+      if (!e || e->stop_deceleration > 0) continue;
+      if (g > 0)
+        e->stop_deceleration = 0.5 * g;
+      else
+        diag_.error(file_, model_.stages[s].line, fmt::format("process[{}].stop_deceleration", s),
+                    "required key is missing: with no gravity, give the deceleration (m/s^2) "
+                    "with which the lower punch comes to rest at the die top");
+    }
+  }
+
+  // A target position below the height of the fully dense powder cannot be reached.
+  void check_press_targets() {
+    const Die& d = model_.die;
+    if (d.radius <= 0 || model_.powder.classes.empty()) return;
+    const double dense = powder::total_volume(model_.powder.classes) / (kPi * d.radius * d.radius);
+    for (std::size_t s = 0; s < model_.stages.size(); ++s) {
+      const auto* p = std::get_if<PressStage>(&model_.stages[s].spec);
+      if (!p || !p->target_position) continue;
+      if (*p->target_position < d.lower_punch_z + dense)
+        diag_.error(file_, model_.stages[s].line, fmt::format("process[{}].target_position", s),
+                    fmt::format("{:.6g} m is below {:.6g} m, the height of the fully dense powder "
+                                "(relative density 1) above the lower punch: the punch cannot "
+                                "travel that far",
+                                *p->target_position, d.lower_punch_z + dense));
+    }
   }
 
   void check_fill_fits() {
@@ -889,6 +1029,70 @@ private:
                               "upper punch starts at {:.4g} m): make the die higher, the powder "
                               "smaller or packing_fraction larger",
                               height, f.packing_fraction, top));
+  }
+
+  // [sweep] parameter = "process[N].KEY", values = [...] in KEY's unit.
+  void parse_sweep(const toml::table& t) {
+    TableReader r(t, "sweep", file_, diag_);
+    Sweep sw;
+    sw.line = r.line();
+    const auto parameter = r.string("parameter", Need::required);
+    const toml::array* values = r.array("values", Need::required);
+    r.finish();
+    if (!parameter || !values) return;
+    std::size_t stage = 0;
+    char key[64] = {};
+    int used = 0;
+    if (std::sscanf(parameter->c_str(), "process[%zu].%63[a-z_]%n", &stage, key, &used) != 2 ||
+        used != static_cast<int>(parameter->size())) {
+      r.error("parameter", fmt::format("expected \"process[N].KEY\" (N counted from 0, as in "
+                                       "the messages of tamp check), got '{}'",
+                                       *parameter));
+      return;
+    }
+    sw.stage = stage;
+    sw.key = key;
+    if (stage >= model_.stages.size()) {
+      r.error("parameter", fmt::format("the process has {} stages (process[0] to process[{}])",
+                                       model_.stages.size(), model_.stages.size() - 1));
+      return;
+    }
+    const Stage& st = model_.stages[stage];
+    const bool press = st.name == "press", hold = st.name == "hold";
+    Dimension dim = Dimension::pressure;
+    if (press && (sw.key == "target_pressure" || sw.key == "target_force")) {
+      const auto& p = std::get<PressStage>(st.spec);
+      const bool has =
+          sw.key == "target_pressure" ? p.target_pressure.has_value() : p.target_force.has_value();
+      if (!has)
+        r.error("parameter",
+                fmt::format("process[{}] has no '{}' to sweep: give the press one", stage, sw.key));
+      if (sw.key == "target_force") dim = Dimension::force;
+    } else if (hold && sw.key == "pressure") {
+      if (!std::get<HoldStage>(st.spec).pressure_control)
+        r.error("parameter", fmt::format("process[{}] is a position-controlled hold: only a "
+                                         "pressure-controlled hold has a 'pressure' to sweep",
+                                         stage));
+    } else {
+      r.error("parameter", fmt::format("'{}' of a '{}' stage cannot be swept: the sweepable "
+                                       "parameters are a press's target_pressure or "
+                                       "target_force and a pressure hold's pressure",
+                                       sw.key, st.name));
+      return;
+    }
+    std::size_t k = 0;
+    for (const auto& v : *values) {
+      std::string err;
+      const auto q = node_quantity(v, dim, err);
+      if (!q || !(*q > 0))
+        diag_.error(file_, static_cast<int>(v.source().begin.line),
+                    fmt::format("sweep.values[{}]", k), err.empty() ? "must be > 0" : err);
+      else
+        sw.values.push_back(*q);
+      ++k;
+    }
+    if (values->empty()) r.error("values", "the sweep needs at least one value");
+    model_.sweep = std::move(sw);
   }
 
   void parse_contact_test(const toml::table& t) {
@@ -1317,15 +1521,53 @@ std::string describe(const Model& m) {
           if constexpr (std::is_same_v<T, ReleaseStage>)
             o += fmt::format("velocity = {:g}\nunloaded_time = {:g}\nmax_duration = {:g}\n",
                              spec.velocity, spec.unloaded_time, spec.max_duration);
+          if constexpr (std::is_same_v<T, EjectStage>)
+            o += fmt::format("velocity = {:g}\nupper_velocity = {:g}\nstop_deceleration = {:g}\n",
+                             spec.velocity, spec.upper_velocity, spec.stop_deceleration);
+          if constexpr (std::is_same_v<T, RelaxStage>)
+            o += fmt::format("duration = {:g}\n", spec.duration);
+          if constexpr (std::is_same_v<T, UnconfinedStage>)
+            o += fmt::format("velocity = {:g}\nend_fraction = {:g}\nmax_strain = {:g}\n",
+                             spec.velocity, spec.end_fraction, spec.max_strain);
+          if constexpr (std::is_same_v<T, DiametralStage>)
+            o += fmt::format("velocity = {:g}\nend_fraction = {:g}\nmax_strain = {:g}\n"
+                             "platen_material = \"{}\"\n",
+                             spec.velocity, spec.end_fraction, spec.max_strain,
+                             m.materials[spec.platen_material].name);
         },
         st.spec);
     o += "\n";
+  }
+  if (m.sweep) {
+    o += fmt::format("[sweep]\nparameter = \"process[{}].{}\"\nvalues = [", m.sweep->stage,
+                     m.sweep->key);
+    for (std::size_t k = 0; k < m.sweep->values.size(); ++k)
+      o += fmt::format("{}{:g}", k ? ", " : "", m.sweep->values[k]);
+    o += "]\n\n";
   }
   o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n"
                    "checkpoint_every = {:g}\ncheckpoint_wall_interval = {:g}\n",
                    m.output.dir, m.output.every, m.output.snapshot_every, m.output.checkpoint_every,
                    m.output.checkpoint_wall_interval);
   return o;
+}
+
+Model sweep_point(const Model& model, std::size_t k) {
+  Model m = model;
+  const Sweep& sw = *model.sweep;
+  const double v = sw.values.at(k);
+  std::visit(
+      [&](auto& spec) {
+        using T = std::decay_t<decltype(spec)>;
+        if constexpr (std::is_same_v<T, PressStage>) {
+          if (sw.key == "target_pressure") spec.target_pressure = v;
+          if (sw.key == "target_force") spec.target_force = v;
+        }
+        if constexpr (std::is_same_v<T, HoldStage>) spec.pressure = v;
+      },
+      m.stages.at(sw.stage).spec);
+  m.sweep.reset();
+  return m;
 }
 
 } // namespace tamp::io

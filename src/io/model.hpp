@@ -104,9 +104,41 @@ struct ReleaseStage {
   double max_duration = 1.0;   // [s]
 };
 
+// eject: the lower punch pushes the compact out of the die (until its face is level with the die
+// top) while the upper punch withdraws ahead of it.
+struct EjectStage {
+  double velocity = 0.0;       // lower punch speed [m/s]
+  double upper_velocity = 0.0; // upper punch withdrawal speed [m/s]
+  // The lower punch's deceleration as it comes to rest at the rim [m/s^2]: below g, so that the
+  // compact stays on it.
+  double stop_deceleration = 0.0;
+};
+// relax: the ejected compact rests on the lower punch, free to spring back axially and radially.
+struct RelaxStage {
+  double duration = 0.0; // [s]
+};
+// diametral: the Brazilian test. Two flat platens close on the ejected compact across a diameter
+// until it fails; tensile strength 2 F_peak / (pi D t).
+struct DiametralStage {
+  double velocity = 0.0;     // each platen's speed towards the other [m/s]
+  double end_fraction = 0.5; // failure: the force has fallen to this fraction of its peak [-]
+  double max_strain = 0.2;   // give up after the platens closed this fraction of D [-]
+  std::uint16_t platen_material = 0;
+};
+
+// unconfined: the die wall is taken away and the upper punch compresses the consolidated column
+// until it fails (the unconfined yield strength of a flow function).
+struct UnconfinedStage {
+  double velocity = 0.0;     // punch speed [m/s]
+  double end_fraction = 0.5; // failure: the force has fallen to this fraction of its peak [-]
+  double max_strain = 0.2;   // give up after the punch closed this fraction of the height [-]
+};
+
 struct Stage {
   std::string name; // "fill", "settle", ...
-  std::variant<FillStage, SettleStage, PressStage, HoldStage, ReleaseStage> spec;
+  std::variant<FillStage, SettleStage, PressStage, HoldStage, ReleaseStage, EjectStage, RelaxStage,
+               DiametralStage, UnconfinedStage>
+      spec;
   int line = 0;
 };
 
@@ -149,6 +181,15 @@ struct Simulation {
   bool allow_lost_particles = false; // remove (and report) particles that leave the die
 };
 
+// A parameter study: the case run once per value of one stage parameter, each into its own
+// output directory (point_NN), with the stages' results side by side in sweep.csv.
+struct Sweep {
+  std::size_t stage = 0;      // index into the process
+  std::string key;            // target_pressure, target_force (press) or pressure (hold)
+  std::vector<double> values; // SI
+  int line = 0;
+};
+
 struct Model {
   std::string source;                // the case file
   std::uint64_t source_hash = 0;     // of the case file's text: a checkpoint belongs to one case
@@ -163,6 +204,10 @@ struct Model {
   std::vector<Stage> stages;
   Output output;
   std::optional<ContactTest> contact_test;
+  std::optional<Sweep> sweep;
 };
+
+// The model of one point of its sweep: the swept stage parameter set to the k-th value.
+Model sweep_point(const Model& model, std::size_t k);
 
 } // namespace tamp::io

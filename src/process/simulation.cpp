@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 volatile std::sig_atomic_t g_stop_signal = 0;
 constexpr std::uint64_t kCheckpointMagic = 0x54504b4350414d54ULL; // "TAMPCKPT"
-constexpr std::uint32_t kCheckpointVersion = 3;                   // 3: wall stiffness sums (servo)
+constexpr std::uint32_t kCheckpointVersion = 4;                   // 4: wall axes, stage results
 } // namespace
 
 void request_stop(int signal) noexcept {
@@ -58,6 +58,7 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   cylinder.shape = engine::WallShape::cylinder_inner;
   cylinder.material = d.wall_material;
   cylinder.radius = d.radius;
+  cylinder.top = d.height;
   cylinder.set_motion({}, 0.0);
 
   engine::Wall upper;
@@ -76,6 +77,27 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   die.upper = world.walls.size();
   world.add_wall(upper);
   die.radius = d.radius;
+  die.top = d.height;
+  // The platens of a diametral test: infinite planes facing each other across x, out of the way
+  // (inactive) until the test places them against the ejected compact.
+  for (const auto& stage : model.stages)
+    if (const auto* test = std::get_if<io::DiametralStage>(&stage.spec)) {
+      for (int side = 0; side < 2; ++side) {
+        engine::Wall platen;
+        platen.name = side == 0 ? "platen_minus_x" : "platen_plus_x";
+        platen.shape = engine::WallShape::plane;
+        platen.material = test->platen_material;
+        const double sign = side == 0 ? -1.0 : 1.0;
+        platen.point = {sign * 2.0 * d.radius, 0.0, d.height};
+        platen.inward = {-sign, 0.0, 0.0};
+        platen.axis = {1.0, 0.0, 0.0};
+        platen.active = false;
+        platen.set_motion({}, 0.0);
+        die.platens[side] = world.walls.size();
+        world.add_wall(platen);
+      }
+      break;
+    }
 
   const double rho = model.materials[model.powder.material].elastic.density;
   for (const auto& p : model.powder.packing)
@@ -92,8 +114,13 @@ std::vector<std::size_t> escaped_particles(const engine::World& w, const analysi
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double rho = std::hypot(p.x[i].x, p.x[i].y);
-    const bool inside = rho <= die.radius + p.radius[i] && p.x[i].z >= lower - p.radius[i] &&
-                        p.x[i].z <= upper + p.radius[i];
+    // Inside the die, or above it on the lower punch, or anywhere on it once the die wall is taken
+    // away: a compact free to spring back and to be crushed in a test, with its debris rolling on
+    // the punch face (within ten die radii), but not falling off it.
+    const bool confined = w.walls[die.die].active && p.x[i].z <= die.top;
+    const double reach = confined ? die.radius + p.radius[i] : 10.0 * die.radius;
+    const bool inside =
+        rho <= reach && p.x[i].z >= lower - p.radius[i] && p.x[i].z <= upper + p.radius[i];
     if (!inside) out.push_back(i); // NaN positions compare false: caught here too
   }
   return out;
@@ -196,8 +223,14 @@ private:
     }
     in.get(summary_.peak_pressure), in.get(summary_.peak_force),
         in.get(summary_.max_relative_density);
+    ctx_.peak_pressure = summary_.peak_pressure;
     in.get(wall_clock_before_);
     in.get(summary_.lost_particles);
+    const bool released = in.get<bool>();
+    const double released_height = in.get<double>();
+    if (released) summary_.released_bed_height = released_height;
+    in.get(ctx_.loaded_compact_radius);
+    ctx_.min_bed_height = min_gap_;
     const auto n_stages = in.get<std::uint64_t>();
     summary_.stages.clear();
     for (std::uint64_t k = 0; k < n_stages; ++k) {
@@ -205,6 +238,13 @@ private:
       r.name = in.get_string();
       r.ended_by = in.get_string();
       in.get(r.start), in.get(r.end), in.get(r.steps);
+      const auto n_results = in.get<std::uint64_t>();
+      for (std::uint64_t j = 0; j < n_results; ++j) {
+        StageResult res;
+        res.name = in.get_string();
+        in.get(res.value);
+        r.results.push_back(res);
+      }
       summary_.stages.push_back(r);
     }
     const auto n_warnings = in.get<std::uint64_t>();
@@ -240,11 +280,19 @@ private:
         out.put(summary_.max_relative_density);
     out.put(wall_clock_before_ + session_seconds());
     out.put(summary_.lost_particles);
+    out.put(summary_.released_bed_height.has_value());
+    out.put(summary_.released_bed_height.value_or(0.0));
+    out.put(ctx_.loaded_compact_radius);
     out.put<std::uint64_t>(summary_.stages.size());
     for (const auto& r : summary_.stages) {
       out.put_string(r.name);
       out.put_string(r.ended_by);
       out.put(r.start), out.put(r.end), out.put(r.steps);
+      out.put<std::uint64_t>(r.results.size());
+      for (const auto& res : r.results) {
+        out.put_string(res.name);
+        out.put(res.value);
+      }
     }
     out.put<std::uint64_t>(summary_.warnings.size());
     for (const auto& w : summary_.warnings) out.put_string(w);
@@ -275,8 +323,8 @@ private:
     solid_ = analysis::solid_volume(world_.particles);
     world_.ensure_forces();
     stage_steps_before_ = world_.steps();
+    row(); // every stage's start is a row, as its end is
     if (stage_index_ == 0) {
-      row();
       next_row_ = world_.time() + model_.output.every;
       next_snapshot_ = model_.output.snapshot_every;
     }
@@ -337,9 +385,14 @@ private:
         world_.step();
         world_.check_stability(sim.max_overlap, sim.max_speed);
         const double pressure = upper.force.z / die_.punch_area();
-        if (pressure > summary_.peak_pressure)
+        if (pressure > summary_.peak_pressure) {
           summary_.peak_pressure = pressure, summary_.peak_force = upper.force.z;
-        if (upper.contacts > 0) min_gap_ = std::min(min_gap_, upper.point.z - lower.point.z);
+          ctx_.peak_pressure = pressure;
+        }
+        if (upper.contacts > 0) {
+          min_gap_ = std::min(min_gap_, upper.point.z - lower.point.z);
+          ctx_.min_bed_height = min_gap_;
+        }
         if (world_.time() >= next_row_ - tol) {
           row();
           while (next_row_ <= world_.time() + tol) next_row_ += model_.output.every;
@@ -357,7 +410,10 @@ private:
       progress_.end_stage(world_.time());
       const io::Stage& spec = model_.stages[stage_index_];
       summary_.stages.push_back({spec.name, stage_->ended_by(), ctx_.stage_start, world_.time(),
-                                 world_.steps() - stage_steps_before_});
+                                 world_.steps() - stage_steps_before_, stage_->results(ctx_)});
+      if (spec.name == "release") summary_.released_bed_height = last_.bed_height;
+      if (spec.name == "press" || spec.name == "hold")
+        ctx_.loaded_compact_radius = analysis::compact_radius(world_.particles);
       if (++stage_index_ < model_.stages.size()) begin_stage();
     }
   }
@@ -402,7 +458,8 @@ private:
     summary_.final_bed_height = last_.bed_height;
     if (std::isfinite(min_gap_)) {
       summary_.min_bed_height = min_gap_;
-      summary_.axial_elastic_recovery = (last_.bed_height - min_gap_) / min_gap_;
+      summary_.axial_elastic_recovery =
+          (summary_.released_bed_height.value_or(last_.bed_height) - min_gap_) / min_gap_;
     }
     write_summary((out_ / "summary.json").string(), model_, summary_);
     // A finished run needs no checkpoint; a stale one would resume into a finished run.

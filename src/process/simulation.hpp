@@ -1,6 +1,7 @@
 #pragma once
 // Runs a resolved case: builds the world (die, punches, laws), runs the stages in order, and
 // writes the outputs (time series, snapshots, summary).
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "analysis/measurements.hpp"
 #include "engine/world.hpp"
 #include "io/model.hpp"
+#include "process/stage.hpp"
 
 namespace tamp::process {
 
@@ -23,6 +25,7 @@ struct StageRecord {
   std::string name, ended_by;
   double start = 0.0, end = 0.0;
   std::int64_t steps = 0;
+  std::vector<StageResult> results; // what the stage measured (ejection force, strength, ...)
 };
 
 struct RunSummary {
@@ -36,7 +39,10 @@ struct RunSummary {
   double peak_pressure = 0.0, peak_force = 0.0;
   double max_relative_density = 0.0, final_relative_density = 0.0;
   double min_bed_height = 0.0, final_bed_height = 0.0;
+  // In the die: the bed height at the end of the last release stage (else the final height)
+  // relative to the smallest punch gap under load.
   double axial_elastic_recovery = 0.0;
+  std::optional<double> released_bed_height;
   std::vector<StageRecord> stages;
   std::vector<std::string> warnings;
 };

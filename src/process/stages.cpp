@@ -1,11 +1,13 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <limits>
 
 #include "core/diagnostics.hpp"
 #include "io/case_file.hpp"
 #include "powder/insertion.hpp"
+#include "process/failure_detector.hpp"
 #include "process/stage.hpp"
 
 namespace tamp::process {
@@ -310,6 +312,280 @@ private:
   std::string ended_by_;
 };
 
+engine::Wall& lower(StageContext& c) {
+  return c.world.walls[c.die.lower];
+}
+
+engine::WallMotion moving_at(double speed) {
+  engine::WallMotion m;
+  m.kind = engine::WallMotion::Kind::velocity;
+  m.velocity = speed;
+  return m;
+}
+
+// eject: the lower punch rises at a constant speed until its face is level with the die's rim, the
+// upper punch withdrawing ahead of the compact. The force the lower punch needs is the ejection
+// force: die-wall friction on the compact's residual radial stress, plus its weight. The punch
+// comes to rest at the rim with a bounded deceleration (speed sqrt(2 a s) at a distance s from
+// the rim): a punch stopping dead would throw the compact up off its face, which only gravity (or
+// its deceleration being below g) keeps it on.
+class Eject final : public Stage {
+public:
+  explicit Eject(const io::EjectStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    if (upper(c).contacts > 0)
+      throw RunError("eject: the upper punch still touches the compact; release it first");
+    start_z_ = lower(c).point.z;
+    height_ = std::max(analysis::bed_top(c.world.particles) - start_z_, 0.0);
+    lower(c).set_motion(moving_at(spec_.velocity), c.world.time());
+    upper(c).set_motion(moving_at(spec_.upper_velocity), c.world.time());
+  }
+  bool done(StageContext& c) override {
+    peak_ = std::max(peak_, -lower(c).force.z);
+    const double remaining = c.die.top - lower(c).point.z;
+    if (remaining > 1e-4 * c.die.radius) {
+      const double speed =
+          std::min(spec_.velocity, std::sqrt(2.0 * spec_.stop_deceleration * remaining));
+      lower(c).set_motion(moving_at(speed), c.world.time());
+      return false;
+    }
+    // Out: the compact now rests on the punch face level with the rim, which acts as the table
+    // of the tests that follow (an unbounded plane, so that a compact wider than the die after
+    // its radial spring-back is still carried).
+    hold_wall_here(lower(c), c.world.time());
+    hold_wall_here(upper(c), c.world.time());
+    lower(c).disc_radius = 0.0;
+    return true;
+  }
+  double progress(const StageContext& c) const override {
+    const double travel = c.die.top - start_z_;
+    return travel > 0 ? (c.world.walls[c.die.lower].point.z - start_z_) / travel : 1.0;
+  }
+  std::string ended_by() const override {
+    return "lower punch level with the die top (within 1e-4 of the die radius)";
+  }
+  std::vector<StageResult> results(const StageContext& c) const override {
+    // The ejection stress: the peak force over the compact's lateral area in the die.
+    const double lateral = 2.0 * M_PI * c.die.radius * height_;
+    // Particles still reaching more than 1 % of their diameter below the rim.
+    const auto& p = c.world.particles;
+    std::size_t inside = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      inside += p.x[i].z - p.radius[i] < c.die.top - 0.02 * p.radius[i];
+    return {{"peak_ejection_force_N", peak_},
+            {"peak_ejection_stress_Pa", lateral > 0 ? peak_ / lateral : 0.0},
+            {"particles_in_die", static_cast<double>(inside)}};
+  }
+  void save(BinaryWriter& out) const override {
+    out.put(start_z_), out.put(height_), out.put(peak_);
+  }
+  void load(BinaryReader& in) override { in.get(start_z_), in.get(height_), in.get(peak_); }
+
+private:
+  io::EjectStage spec_;
+  double start_z_ = 0.0, height_ = 0.0, peak_ = 0.0;
+};
+
+// relax: the ejected compact rests free on the punch face for a duration, springing back.
+class Relax final : public Stage {
+public:
+  explicit Relax(const io::RelaxStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    hold_wall_here(lower(c), c.world.time());
+    hold_wall_here(upper(c), c.world.time());
+  }
+  bool done(StageContext& c) override { return elapsed(c) >= spec_.duration; }
+  double progress(const StageContext& c) const override { return elapsed(c) / spec_.duration; }
+  std::string ended_by() const override { return "duration"; }
+  // Elastic recovery after ejection: axial from the smallest punch gap under load; radial as the
+  // growth of the compact's width (analysis::compact_radius) from the end of the last press or
+  // hold, and the diameter that makes of the die's.
+  std::vector<StageResult> results(const StageContext& c) const override {
+    const double height = analysis::bed_top(c.world.particles) - c.world.walls[c.die.lower].point.z;
+    std::vector<StageResult> out{{"compact_height_m", height}};
+    if (std::isfinite(c.min_bed_height))
+      out.push_back({"axial_elastic_recovery", height / c.min_bed_height - 1.0});
+    if (c.loaded_compact_radius > 0) {
+      const double radial =
+          analysis::compact_radius(c.world.particles) / c.loaded_compact_radius - 1.0;
+      out.push_back({"radial_elastic_recovery", radial});
+      out.push_back({"compact_diameter_m", 2.0 * c.die.radius * (1.0 + radial)});
+    }
+    return out;
+  }
+
+private:
+  io::RelaxStage spec_;
+};
+
+// diametral: the Brazilian test of the ejected compact, lying on its flat face. Two platens
+// (planes normal to x) start just clear of it and close at a constant speed each; the force is the
+// mean of the two platens'. Failure (FailureDetector): the force, smoothed over a closure of
+// 0.04 % of D, has fallen to end_fraction of its peak, once the platens closed 1 % of D past
+// first contact. Tensile strength sigma_t = 2 F_peak / (pi D t).
+class Diametral final : public Stage {
+public:
+  explicit Diametral(const io::DiametralStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    const auto& p = c.world.particles;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      lo = std::min(lo, p.x[i].x - p.radius[i]);
+      hi = std::max(hi, p.x[i].x + p.radius[i]);
+    }
+    diameter_ = hi - lo;
+    thickness_ = analysis::bed_top(p) - lower(c).point.z;
+    const double gap = 0.01 * diameter_;
+    const double at[2] = {lo - gap, hi + gap};
+    for (int side = 0; side < 2; ++side) {
+      engine::Wall& w = platen(c, side);
+      w.point.x = at[side];
+      w.active = true;
+      w.set_motion(moving_at(side == 0 ? spec_.velocity : -spec_.velocity), c.world.time());
+    }
+    hold_wall_here(lower(c), c.world.time());
+    hold_wall_here(upper(c), c.world.time());
+    start_gap_ = at[1] - at[0];
+    detector_ = FailureDetector(4e-4 * diameter_, 0.01 * diameter_, spec_.end_fraction);
+  }
+  bool done(StageContext& c) override {
+    const double force = 0.5 * (platen(c, 1).force.x - platen(c, 0).force.x); // both push outwards
+    const double closed = start_gap_ - (platen(c, 1).point.x - platen(c, 0).point.x);
+    const bool touching = platen(c, 0).contacts > 0 || platen(c, 1).contacts > 0;
+    const bool failed = detector_.update(force, closed, touching, closed - closed_);
+    closed_ = closed;
+    if (failed)
+      return finish(c, fmt::format("failure: force fell to {:g} of its peak", spec_.end_fraction));
+    if (closed >= spec_.max_strain * diameter_) {
+      c.warnings.push_back(fmt::format(
+          "diametral test: the platens closed {:g} of the diameter without a failure (the force "
+          "did not fall to {:g} of its peak); the strength reported is the highest force",
+          spec_.max_strain, spec_.end_fraction));
+      return finish(c, "max_strain");
+    }
+    return false;
+  }
+  double progress(const StageContext&) const override {
+    return closed_ / (spec_.max_strain * diameter_);
+  }
+  std::string ended_by() const override { return ended_by_; }
+  std::vector<StageResult> results(const StageContext&) const override {
+    const double peak = detector_.peak();
+    return {{"peak_force_N", peak},
+            {"tensile_strength_Pa", 2.0 * peak / (M_PI * diameter_ * thickness_)},
+            {"diameter_m", diameter_},
+            {"thickness_m", thickness_},
+            {"strain_at_peak", detector_.closure_to_peak() / diameter_}};
+  }
+  void save(BinaryWriter& out) const override {
+    out.put(diameter_), out.put(thickness_), out.put(start_gap_), out.put(closed_);
+    detector_.save(out);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    in.get(diameter_), in.get(thickness_), in.get(start_gap_), in.get(closed_);
+    detector_ = FailureDetector(4e-4 * diameter_, 0.01 * diameter_, spec_.end_fraction);
+    detector_.load(in);
+    ended_by_ = in.get_string();
+  }
+
+private:
+  static engine::Wall& platen(StageContext& c, int side) {
+    return c.world.walls[c.die.platens[side]];
+  }
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    for (int side = 0; side < 2; ++side) hold_wall_here(platen(c, side), c.world.time());
+    return true;
+  }
+  io::DiametralStage spec_;
+  double diameter_ = 0.0, thickness_ = 0.0, start_gap_ = 0.0, closed_ = 0.0;
+  FailureDetector detector_;
+  std::string ended_by_;
+};
+
+// unconfined: the uniaxial unconfined compression of a consolidated column (seed 003's flow
+// function): the die wall is taken away, and the upper punch, started just above the column,
+// presses it at a constant speed until it fails. Failure (FailureDetector): the punch force,
+// smoothed over a closure of 0.02 % of the column's height H, has fallen to end_fraction of its
+// peak, once the punch closed 1 % of H past first contact. Unconfined yield strength
+// sigma_c = F_peak / (pi R^2), against the consolidation stress sigma_1, the highest punch
+// pressure before the test.
+class Unconfined final : public Stage {
+public:
+  explicit Unconfined(const io::UnconfinedStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    c.world.walls[c.die.die].active = false;
+    lower(c).disc_radius = 0.0; // the column may bulge beyond the die's radius
+    height_ = analysis::bed_top(c.world.particles) - lower(c).point.z;
+    engine::Wall& punch = upper(c);
+    const double start = analysis::bed_top(c.world.particles) + 0.01 * height_;
+    if (punch.point.z > start) punch.point.z = start;
+    start_z_ = punch.point.z;
+    punch.disc_radius = 0.0; // a platen wider than the bulging column
+    punch.set_motion(moving_at(-spec_.velocity), c.world.time());
+    hold_wall_here(lower(c), c.world.time());
+    consolidation_ = c.peak_pressure;
+    density_ = analysis::solid_volume(c.world.particles) / (c.die.punch_area() * height_);
+    detector_ = FailureDetector(5e-3 * height_, 0.03 * height_, spec_.end_fraction);
+  }
+  bool done(StageContext& c) override {
+    const engine::Wall& punch = upper(c);
+    const double closed = start_z_ - punch.point.z;
+    const bool failed =
+        detector_.update(punch.force.z, closed, punch.contacts > 0, closed - closed_);
+    closed_ = closed;
+    if (failed)
+      return finish(c, fmt::format("failure: force fell to {:g} of its peak", spec_.end_fraction));
+    if (closed >= spec_.max_strain * height_) {
+      c.warnings.push_back(fmt::format(
+          "unconfined compression: the punch closed {:g} of the column's height without a "
+          "failure (the force did not fall to {:g} of its peak); the strength reported is the "
+          "highest force",
+          spec_.max_strain, spec_.end_fraction));
+      return finish(c, "max_strain");
+    }
+    return false;
+  }
+  double progress(const StageContext&) const override {
+    return closed_ / (spec_.max_strain * height_);
+  }
+  std::string ended_by() const override { return ended_by_; }
+  std::vector<StageResult> results(const StageContext& c) const override {
+    const double strength = detector_.peak() / c.die.punch_area();
+    return {{"peak_force_N", detector_.peak()},
+            {"unconfined_yield_strength_Pa", strength},
+            {"consolidation_stress_Pa", consolidation_},
+            {"flowability_ffc", strength > 0 ? consolidation_ / strength : 0.0},
+            {"column_height_m", height_},
+            {"column_relative_density", density_},
+            {"strain_at_peak", detector_.closure_to_peak() / height_}};
+  }
+  void save(BinaryWriter& out) const override {
+    out.put(height_), out.put(start_z_), out.put(closed_), out.put(consolidation_),
+        out.put(density_);
+    detector_.save(out);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    in.get(height_), in.get(start_z_), in.get(closed_), in.get(consolidation_), in.get(density_);
+    detector_ = FailureDetector(5e-3 * height_, 0.03 * height_, spec_.end_fraction);
+    detector_.load(in);
+    ended_by_ = in.get_string();
+  }
+
+private:
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    hold_wall_here(upper(c), c.world.time());
+    return true;
+  }
+  io::UnconfinedStage spec_;
+  double height_ = 0.0, start_z_ = 0.0, closed_ = 0.0, consolidation_ = 0.0, density_ = 0.0;
+  FailureDetector detector_;
+  std::string ended_by_;
+};
+
 } // namespace
 
 std::unique_ptr<Stage> make_stage(const io::Stage& spec) {
@@ -321,6 +597,11 @@ std::unique_ptr<Stage> make_stage(const io::Stage& spec) {
         if constexpr (std::is_same_v<T, io::PressStage>) return std::make_unique<Press>(s);
         if constexpr (std::is_same_v<T, io::HoldStage>) return std::make_unique<Hold>(s);
         if constexpr (std::is_same_v<T, io::ReleaseStage>) return std::make_unique<Release>(s);
+        if constexpr (std::is_same_v<T, io::EjectStage>) return std::make_unique<Eject>(s);
+        if constexpr (std::is_same_v<T, io::RelaxStage>) return std::make_unique<Relax>(s);
+        if constexpr (std::is_same_v<T, io::DiametralStage>) return std::make_unique<Diametral>(s);
+        if constexpr (std::is_same_v<T, io::UnconfinedStage>)
+          return std::make_unique<Unconfined>(s);
       },
       spec.spec);
 }

@@ -100,10 +100,14 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
   o += "  \"stages\": [\n";
   for (std::size_t k = 0; k < s.stages.size(); ++k) {
     const auto& st = s.stages[k];
+    std::string results;
+    for (std::size_t j = 0; j < st.results.size(); ++j)
+      results += fmt::format("{}{}: {}", j ? ", " : "", json_string(st.results[j].name),
+                             num(st.results[j].value));
     o += fmt::format("    {{\"stage\": {}, \"start_s\": {}, \"end_s\": {}, \"steps\": {}, "
-                     "\"ended_by\": {}}}{}\n",
+                     "\"ended_by\": {}, \"results\": {{{}}}}}{}\n",
                      json_string(st.name), num(st.start), num(st.end), st.steps,
-                     json_string(st.ended_by), k + 1 < s.stages.size() ? "," : "");
+                     json_string(st.ended_by), results, k + 1 < s.stages.size() ? "," : "");
   }
   o += "  ],\n  \"contact_laws\": [\n";
   for (std::size_t k = 0; k < model.pairs.size(); ++k) {

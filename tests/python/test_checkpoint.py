@@ -97,6 +97,24 @@ r = run("run", str(case), "--output", str(stopped), "--resume", "--quiet", "--th
 check(r.returncode == 0 and (stopped / "timeseries.csv").read_bytes() == (ref / "timeseries.csv").read_bytes(),
       f"resume after SIGINT differs or failed: {r.stderr}")
 
+# The same through the stages after the press: killed while ejecting, resumed through relax and
+# the diametral test (the platens' walls and the stage results are in the checkpoint).
+compact = work / "compact.toml"
+compact.write_text((root / "tests" / "data" / "small_compact.toml").read_text()
+                   .replace('every = "0.05 ms"', 'every = "0.05 ms"\ncheckpoint_every = "10 ms"'))
+compact_ref = work / "compact_reference"
+r = run("run", str(compact), "--output", str(compact_ref), "--quiet", "--threads", "2")
+check(r.returncode == 0, f"compact reference run failed: {r.stderr}")
+compact_killed = work / "compact_killed"
+rc, _ = start_and_signal(compact, compact_killed, signal.SIGKILL, "eject")
+check(rc == -signal.SIGKILL, f"the compact run was not killed while ejecting (rc {rc})")
+r = run("run", str(compact), "--output", str(compact_killed), "--resume", "--quiet", "--threads", "2")
+check(r.returncode == 0, f"resume of the compact run failed: {r.stderr}")
+check((compact_killed / "timeseries.csv").read_bytes() == (compact_ref / "timeseries.csv").read_bytes(),
+      "compact: timeseries.csv after kill + resume differs from the uninterrupted run")
+check(comparable_summary(compact_killed / "summary.json") == comparable_summary(compact_ref / "summary.json"),
+      "compact: summary.json after kill + resume differs from the uninterrupted run")
+
 # A damaged checkpoint, a changed case file, a missing checkpoint: refused, clearly.
 damaged = work / "damaged"
 rc, _ = start_and_signal(case, damaged, signal.SIGKILL, "press")

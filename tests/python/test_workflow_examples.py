@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The workflow examples, run by ctest (example.eject_diametral, example.flow_function), show the
+physics their tests stand for: the ejected compact is wholly out of the die with no particle lost
+and fails in the diametral test (a peak, then a drop); the flow function's unconfined yield
+strength rises with the consolidation stress (seed 003), each consolidation reaching its stress.
+Usage: test_workflow_examples.py OUTPUT_ROOT
+"""
+import csv
+import json
+import pathlib
+import sys
+
+root = pathlib.Path(sys.argv[1])
+problems = []
+
+
+def stage(summary, name):
+    return next(s for s in summary["stages"] if s["stage"] == name)
+
+
+# Ejection and the diametral test.
+out = root / "eject_diametral"
+s = json.loads((out / "summary.json").read_text())
+if s["lost_particles"] != 0 or s["warnings"]:
+    problems.append(f"eject_diametral: lost {s['lost_particles']}, warnings {s['warnings']}")
+eject = stage(s, "eject")["results"]
+if eject["particles_in_die"] != 0:
+    problems.append(f"eject_diametral: {eject['particles_in_die']} particles still in the die")
+if not eject["peak_ejection_force_N"] > 0:
+    problems.append("eject_diametral: no ejection force")
+test = stage(s, "diametral")
+if not test["ended_by"].startswith("failure"):
+    problems.append(f"eject_diametral: the diametral test ended by {test['ended_by']}")
+with (out / "timeseries.csv").open() as f:
+    force = [float(r["platen_force_N"]) for r in csv.DictReader(f) if r["stage"] == "diametral"]
+peak = max(force)
+if not (peak > 0 and force[-1] < 0.6 * peak and force.index(peak) < len(force) - 1):
+    problems.append(f"eject_diametral: no peak and drop (peak {peak}, last {force[-1]})")
+print(f"eject_diametral: ejection {eject['peak_ejection_force_N']:.4g} N, tensile strength "
+      f"{test['results']['tensile_strength_Pa']:.4g} Pa")
+
+# The flow function.
+with (root / "flow_function" / "flow_function.csv").open() as f:
+    rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+if len(rows) < 3:
+    problems.append(f"flow_function: {len(rows)} points")
+for a, b in zip(rows, rows[1:]):
+    if not b["unconfined_yield_strength_Pa"] > a["unconfined_yield_strength_Pa"]:
+        problems.append(f"flow_function: the strength does not rise from sigma_1 = "
+                        f"{a['consolidation_stress_Pa']:.4g} to {b['consolidation_stress_Pa']:.4g} Pa")
+for r in rows:
+    print(f"flow_function: sigma_1 {r['consolidation_stress_Pa']:.4g} Pa, sigma_c "
+          f"{r['unconfined_yield_strength_Pa']:.4g} Pa, ffc {r['flowability_ffc']:.3g}")
+
+for p in problems:
+    print("FAIL", p)
+sys.exit(1 if problems else 0)

@@ -1,0 +1,162 @@
+// The die after pressing: die-wall friction makes the lower punch carry less than the upper one,
+// ejection brings the whole compact out of the die, and a diametral test of the ejected compact
+// finds a peak force followed by a drop (the compact fails).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/case_file.hpp"
+#include "process/simulation.hpp"
+#include "process/stage.hpp"
+#include "support/die_setup.hpp"
+
+using namespace tamp;
+
+namespace {
+
+std::string data(const std::string& name) {
+  return test::read_text(std::string(TAMP_TEST_DATA) + "/" + name);
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+// Runs the stages of a case in order, as the runner does.
+struct StageRunner {
+  explicit StageRunner(const io::Model& m)
+      : model(m), world(process::build_world(m, die)),
+        rng(m.simulation.seed), ctx{world, model, die, rng, 0.0, warnings} {}
+
+  void run(std::size_t s) {
+    auto stage = process::make_stage(model.stages[s]);
+    ctx.stage_start = world.time();
+    stage->begin(ctx);
+    world.ensure_forces();
+    while (!stage->done(ctx)) {
+      world.step();
+    }
+  }
+
+  const io::Model& model;
+  analysis::DieWalls die;
+  engine::World world;
+  Rng rng;
+  std::vector<std::string> warnings;
+  process::StageContext ctx;
+};
+
+// Lower over upper punch force at the end of a press to 0.3 MPa, with die-wall friction mu.
+double lower_over_upper(double mu) {
+  std::string text = data("small_die.toml");
+  // The punches get their own material, so that only the die wall's friction changes.
+  text = replaced(text, "[[contacts]]\npair = [\"powder\", \"steel\"]",
+                  "[materials.punch]\ndensity = 7850.0\nyoungs_modulus = 2.1e11\npoisson_ratio = "
+                  "0.3\n\n[[contacts]]\npair = [\"powder\", \"punch\"]\nnormal = "
+                  "\"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.3\nrolling_friction = "
+                  "0.0\n\n[[contacts]]\npair = [\"powder\", \"steel\"]");
+  text = replaced(text, "friction = 0.3\nrolling_friction = 0.0\n\n[powder]",
+                  "friction = " + std::to_string(mu) + "\nrolling_friction = 0.0\n\n[powder]");
+  text = replaced(text, "material = \"steel\"\n\n[[process]]",
+                  "material = \"steel\"\npunch_material = \"punch\"\n\n[[process]]");
+  const io::Model model = io::parse_case(text, "friction.toml", "");
+  StageRunner r(model);
+  for (std::size_t s = 0; s < 3; ++s) r.run(s); // fill, settle, press
+  const double upper = r.world.walls[r.die.upper].force.z;
+  const double lower = -r.world.walls[r.die.lower].force.z;
+  std::printf("die-wall friction %.2f: upper %.4f N, lower %.4f N, ratio %.4f\n", mu, upper, lower,
+              lower / upper);
+  return lower / upper;
+}
+
+} // namespace
+
+TEST(DieWallFriction, LowerPunchCarriesLessAsWallFrictionGrows) {
+  const double none = lower_over_upper(0.0), some = lower_over_upper(0.3),
+               more = lower_over_upper(0.6);
+  EXPECT_GT(none, 0.97); // no wall friction: both punches carry the load (less the bed's weight)
+  EXPECT_LT(some, none - 0.02);
+  EXPECT_LT(more, some - 0.02);
+}
+
+// One run of the whole workflow (fill, settle, press, hold, release, eject, relax, diametral)
+// through the runner, checked in its outputs.
+TEST(Ejection, CompactLeavesTheDieWholeAndFailsInADiametralTest) {
+  const io::Model model = io::parse_case(data("small_compact.toml"), "small_compact.toml", "");
+  ASSERT_EQ(model.stages[5].name, "eject");
+  process::RunOptions options;
+  options.out_dir = testing::TempDir() + "/ejection";
+  options.force = true;
+  options.progress = false;
+  const process::RunSummary s = process::run_case(model, options);
+  ASSERT_EQ(s.stages.size(), model.stages.size());
+  EXPECT_EQ(s.particles, 400u);
+  EXPECT_EQ(s.lost_particles, 0u);
+  auto result = [&](std::size_t stage, const std::string& name) {
+    for (const auto& r : s.stages[stage].results)
+      if (r.name == name) return r.value;
+    ADD_FAILURE() << "stage " << stage << " has no result " << name;
+    return std::nan("");
+  };
+  const double weight = 9.81 * s.total_mass;
+
+  // Ejection: every particle above the die's rim, against die-wall friction.
+  EXPECT_EQ(result(5, "particles_in_die"), 0.0);
+  const double ejection = result(5, "peak_ejection_force_N");
+  std::printf("peak ejection force %.4g N (compact weight %.3g N)\n", ejection, weight);
+  EXPECT_GT(ejection, 2.0 * weight);
+
+  // Relaxed: at rest, sprung back axially, about as wide as the die.
+  const double axial = result(6, "axial_elastic_recovery");
+  const double radial = result(6, "radial_elastic_recovery");
+  std::printf("after ejection: axial recovery %.4f, radial %.4f\n", axial, radial);
+  EXPECT_GT(axial, 0.0);
+  EXPECT_LT(std::abs(radial), 0.05);
+
+  // The diametral test: a peak, then the drop of the failure.
+  EXPECT_NE(s.stages[7].ended_by.find("failure"), std::string::npos) << s.stages[7].ended_by;
+  const double f = result(7, "peak_force_N"), d = result(7, "diameter_m"),
+               t = result(7, "thickness_m"), strength = result(7, "tensile_strength_Pa");
+  EXPECT_NEAR(strength, 2.0 * f / (M_PI * d * t), 1e-9 * strength);
+  EXPECT_NEAR(d, 2.0 * 3.5e-3, 0.35e-3);
+  std::printf("diametral: peak %.4g N, tensile strength %.4g Pa (D %.4g m, t %.4g m)\n", f,
+              strength, d, t);
+
+  // The time series: every stage starts with a row of its own name; the platen force of the
+  // diametral rows rises to a peak and falls to below 60 % of it by the end; the relax stage
+  // ends at rest.
+  const std::string series = test::read_text(options.out_dir + "/timeseries.csv");
+  for (const auto& st : s.stages)
+    EXPECT_NE(series.find(fmt::format("\n{:.9g},{},", st.start, st.name)), std::string::npos)
+        << st.name << " has no row at its start";
+  std::vector<double> platen;
+  double relax_kinetic = -1.0;
+  std::istringstream rows(series);
+  std::string line;
+  std::getline(rows, line); // header: platen_force_N is the last column, kinetic energy the 13th
+  while (std::getline(rows, line)) {
+    std::vector<std::string> cells;
+    std::istringstream cell(line);
+    for (std::string c; std::getline(cell, c, ',');) cells.push_back(c);
+    if (cells[1] == "diametral") platen.push_back(std::stod(cells.back()));
+    if (cells[1] == "relax") relax_kinetic = std::stod(cells[12]);
+  }
+  ASSERT_GT(platen.size(), 10u);
+  const double peak = *std::max_element(platen.begin(), platen.end());
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(platen.back(), 0.6 * peak) << "no drop after the peak";
+  EXPECT_GE(relax_kinetic, 0.0);
+  EXPECT_LT(relax_kinetic, 1e-3 * weight * 1e-3) << "the compact still moves after relaxing";
+
+  const std::string json = test::read_text(options.out_dir + "/summary.json");
+  for (const char* key : {"\"tensile_strength_Pa\"", "\"peak_ejection_force_N\"",
+                          "\"radial_elastic_recovery\"", "\"particles_in_die\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+}
