@@ -78,7 +78,7 @@ double lower_over_upper(double mu) {
 
 } // namespace
 
-TEST(DieWallFriction, LowerPunchCarriesLessAsWallFrictionGrows) {
+TEST(DieWallFrictionSlow, LowerPunchCarriesLessAsWallFrictionGrows) {
   const double none = lower_over_upper(0.0), some = lower_over_upper(0.3),
                more = lower_over_upper(0.6);
   EXPECT_GT(none, 0.97); // no wall friction: both punches carry the load (less the bed's weight)

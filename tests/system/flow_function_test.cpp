@@ -2,13 +2,14 @@
 // yield strength of each consolidated column, writes the tables and resumes without rerunning
 // finished points. (That the strength rises with the consolidation stress is asserted on the
 // larger column of examples/flow_function.toml, tests/python/test_workflow_examples.py: a column
-// seven particles across, as here, crumbles at its top and its strength is mostly noise.)
+// five particles across, as here, crumbles at its top and its strength is mostly noise.)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <string>
+#include <utility>
 
 #include "io/case_file.hpp"
 #include "process/sweep.hpp"
@@ -29,7 +30,15 @@ double result(const process::SweepPoint& p, const std::string& suffix) {
 
 TEST(FlowFunction, SweepRunsEachPointAndWritesTheFlowFunction) {
   const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
-  const io::Model model = io::parse_case(test::read_text(file), file, "");
+  // 150 particles: the mechanics of the sweep, cheap enough for the sanitizer build.
+  std::string text = test::read_text(file);
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"count = 400", "count = 150"},
+                                 {"radius = \"3.5 mm\"", "radius = \"2.6 mm\""}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const io::Model model = io::parse_case(text, file, "");
   ASSERT_TRUE(model.sweep.has_value());
   process::RunOptions options;
   options.out_dir = testing::TempDir() + "/flow_function";
