@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/binary_stream.hpp"
@@ -157,21 +159,21 @@ private:
   void parse_powder(const toml::table& t) {
     TableReader r(t, "powder", file_, diag_);
     Powder& p = model_.powder;
-    if (const auto name = r.string("material", Need::required))
-      p.material = material_index(r, "material", *name).value_or(0);
     const auto file = r.string("packing_file", Need::optional);
-    const int sources = r.has("diameter") + r.has("size_classes") + r.has("lognormal") +
-                        r.has("size_distribution_file");
-    if (!file && sources == 0)
-      diag_.error(file_, r.line(), "powder.diameter",
-                  "required key is missing: give the particle 'diameter' (a length in m) or a size "
-                  "distribution: 'size_classes', 'lognormal' or 'size_distribution_file'");
-    if (sources > 1)
-      r.error("diameter", "give one of 'diameter', 'size_classes', 'lognormal' and "
-                          "'size_distribution_file'");
-    p.diameter =
-        r.quantity("diameter", Dimension::length, Need::optional, Bounds::positive()).value_or(0);
-    parse_size_distribution(r);
+    if (const toml::array* components = r.array("components", Need::optional)) {
+      for (const char* key : {"material", "diameter", "size_classes", "lognormal",
+                              "size_distribution_file", "fraction_basis"})
+        if (r.has(key)) {
+          r.error(key, "with 'components', give the material and the sizes per component");
+          r.allow(key);
+        }
+      if (file) r.error("components", "give either a packing file or components, not both");
+      parse_components(*components);
+    } else {
+      if (const auto name = r.string("material", Need::required))
+        p.material = material_index(r, "material", *name).value_or(0);
+      if (!file) read_sizes(r, p.diameter);
+    }
     const auto count = r.integer("count", Need::optional, Bounds{1.0, 1e8, false, false});
     const auto mass = r.quantity("mass", Dimension::mass, Need::optional, Bounds::positive());
     if (file) {
@@ -210,6 +212,66 @@ private:
     if (!file && diag_.ok()) resolve_size_classes();
   }
 
+  // The sizes of a powder or of a component: one 'diameter', or a size distribution (into
+  // model_.powder.classes, fractions within it).
+  void read_sizes(TableReader& r, double& diameter) {
+    const int sources = r.has("diameter") + r.has("size_classes") + r.has("lognormal") +
+                        r.has("size_distribution_file");
+    if (sources == 0)
+      diag_.error(file_, r.line(), r.full_key("diameter"),
+                  "required key is missing: give the particle 'diameter' (a length in m) or a size "
+                  "distribution: 'size_classes', 'lognormal' or 'size_distribution_file'");
+    if (sources > 1)
+      r.error("diameter", "give one of 'diameter', 'size_classes', 'lognormal' and "
+                          "'size_distribution_file'");
+    diameter =
+        r.quantity("diameter", Dimension::length, Need::optional, Bounds::positive()).value_or(0);
+    parse_size_distribution(r);
+  }
+
+  // A mixture (seed 000's active material and solid electrolyte): each component has its own
+  // material and sizes, and a share of the powder's mass.
+  void parse_components(const toml::array& arr) {
+    Powder& p = model_.powder;
+    std::vector<powder::Component> components;
+    double sum = 0.0;
+    each_table(arr, "powder.components",
+               "expected a table { material = \"...\", mass_fraction = ..., diameter = ... }",
+               [&](TableReader& c) {
+                 powder::Component comp;
+                 if (const auto name = c.string("material", Need::required))
+                   comp.material = material_index(c, "material", *name).value_or(0);
+                 comp.mass_fraction = c.quantity("mass_fraction", Dimension::dimensionless,
+                                                 Need::required, Bounds{0.0, 1.0, true, false})
+                                          .value_or(0.0);
+                 sum += comp.mass_fraction;
+                 p.classes.clear();
+                 double diameter = 0.0;
+                 read_sizes(c, diameter);
+                 comp.classes =
+                     p.classes.empty() && diameter > 0
+                         ? powder::classes_from_fractions({diameter}, {1.0}, powder::Basis::number)
+                         : p.classes;
+                 if (!model_.materials.empty())
+                   comp.density = model_.materials[comp.material].elastic.density;
+                 for (const auto& other : components)
+                   if (other.material == comp.material)
+                     c.error("material", fmt::format("material '{}' is in two components: give "
+                                                     "it one size distribution",
+                                                     model_.materials[comp.material].name));
+                 components.push_back(std::move(comp));
+               });
+    if (arr.empty()) diag_.error(file_, 0, "powder.components", "give at least one component");
+    if (!components.empty() && std::abs(sum - 1.0) > 1e-6)
+      diag_.error(file_, static_cast<int>(arr.source().begin.line), "powder.components",
+                  fmt::format("the components' mass fractions sum to {:.9g}, expected 1", sum));
+    p.classes.clear();
+    if (!diag_.ok()) return;
+    p.material = components.front().material;
+    p.components = components.size();
+    p.classes = powder::mix(components);
+  }
+
   // Reads every element of an array of inline tables with `read`, each under the key PREFIX[k];
   // an element that is not a table is reported with `expected`.
   template <class Read>
@@ -239,7 +301,7 @@ private:
     };
     if (const toml::array* arr = r.array("size_classes", Need::optional)) {
       std::vector<double> d, f;
-      each_table(*arr, "powder.size_classes",
+      each_table(*arr, r.full_key("size_classes"),
                  "expected a table { diameter = \"...\", fraction = ... }", [&](TableReader& c) {
                    d.push_back(
                        c.quantity("diameter", Dimension::length, Need::required, Bounds::positive())
@@ -262,7 +324,7 @@ private:
       return;
     }
     if (const toml::table* t = r.table("lognormal", Need::optional)) {
-      TableReader L(*t, "powder.lognormal", file_, diag_);
+      TableReader L(*t, r.full_key("lognormal"), file_, diag_);
       const double median =
           L.quantity("median", Dimension::length, Need::required, Bounds::positive()).value_or(1);
       const double sigma = L.quantity("geometric_std", Dimension::dimensionless, Need::required,
@@ -306,8 +368,9 @@ private:
                     fmt::format("a cumulative distribution runs from 0 (first row) to 1 (last "
                                 "row), got {} to {}",
                                 q.front(), q.back()));
-      diag_.attribute_since(first, "powder.size_distribution_file",
-                            fmt::format("the file of powder.size_distribution_file, {}:{}", file_,
+      diag_.attribute_since(first, r.full_key("size_distribution_file"),
+                            fmt::format("the file of {}, {}:{}",
+                                        r.full_key("size_distribution_file"), file_,
                                         r.line_of("size_distribution_file")));
       p.basis = basis.value_or(powder::Basis::number);
       if (diag_.problems().size() == first)
@@ -331,11 +394,15 @@ private:
     Powder& p = model_.powder;
     if (p.classes.empty())
       p.classes = powder::classes_from_fractions({p.diameter}, {1.0}, powder::Basis::number);
-    const double rho = model_.materials[p.material].elastic.density;
+    if (p.components == 0)
+      for (auto& c : p.classes) {
+        c.material = p.material;
+        c.density = model_.materials[p.material].elastic.density;
+      }
     if (p.count)
       powder::assign_counts(p.classes, *p.count);
     else if (p.mass)
-      powder::assign_counts_by_mass(p.classes, *p.mass, rho);
+      powder::assign_counts_by_mass(p.classes, *p.mass);
     if (p.mass && powder::total_count(p.classes) == 0)
       diag_.error(file_, 0, "powder.mass", "the mass is less than half a particle's");
   }
@@ -452,15 +519,32 @@ private:
     }
     // Every pair that can meet needs a law: no silent default for physics.
     if (nm == 0 || !diag_.ok()) return;
-    const std::uint16_t pm = model_.powder.material;
-    for (const std::uint16_t other : {pm, model_.die.wall_material, model_.die.punch_material}) {
-      if (model_.model_of_pair[pm * nm + other] < 0)
-        diag_.error(file_, array_line, "contacts",
-                    fmt::format("no [[contacts]] entry for the pair (\"{}\", \"{}\"): add one with "
-                                "pair = [\"{}\", \"{}\"] and its law",
-                                model_.materials[pm].name, model_.materials[other].name,
-                                model_.materials[pm].name, model_.materials[other].name));
-    }
+    std::vector<std::uint16_t> others = powder_materials();
+    others.push_back(model_.die.wall_material);
+    others.push_back(model_.die.punch_material);
+    std::set<std::pair<std::uint16_t, std::uint16_t>> reported;
+    for (const std::uint16_t pm : powder_materials())
+      for (const std::uint16_t other : others)
+        if (model_.model_of_pair[pm * nm + other] < 0 &&
+            reported.insert({std::min(pm, other), std::max(pm, other)}).second)
+          missing_pair(array_line, "contacts", pm, other);
+  }
+
+  void missing_pair(int line, const std::string& key, std::uint16_t a, std::uint16_t b) {
+    const std::string& na = model_.materials[a].name;
+    const std::string& nb = model_.materials[b].name;
+    diag_.error(file_, line, key,
+                fmt::format("no [[contacts]] entry for the pair (\"{}\", \"{}\"): add one with "
+                            "pair = [\"{}\", \"{}\"] and its law",
+                            na, nb, na, nb));
+  }
+
+  // The materials of the powder's particles (one, or a mixture's components), each once.
+  std::vector<std::uint16_t> powder_materials() const {
+    std::vector<std::uint16_t> out{model_.powder.material};
+    for (const auto& c : model_.powder.classes)
+      if (std::find(out.begin(), out.end(), c.material) == out.end()) out.push_back(c.material);
+    return out;
   }
 
   // The law of one pair from its keyword and (for the hysteretic laws) its parameter table.
@@ -882,6 +966,12 @@ private:
         test.platen_material = model_.die.punch_material;
         if (const auto m = r.string("platen_material", Need::optional))
           test.platen_material = material_index(r, "platen_material", *m).value_or(0);
+        const std::size_t nm = model_.materials.size();
+        if (!model_.model_of_pair.empty())
+          for (const std::uint16_t pm : powder_materials())
+            if (model_.model_of_pair[pm * nm + test.platen_material] < 0)
+              missing_pair(r.line_of("platen_material"), r.full_key("platen_material"), pm,
+                           test.platen_material);
         st.spec = test;
       } else if (*name == "unconfined") {
         UnconfinedStage u;
@@ -1241,17 +1331,26 @@ private:
     }
     // The time step: a fraction of the Rayleigh time, and below every law's critical step at a
     // strongly compacted overlap.
-    const Material& pm = model_.materials[model_.powder.material];
-    const double t_r = contact::rayleigh_time(r, pm.elastic);
-    const double m = pm.elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+    // Every powder material at the smallest size: the lightest, stiffest contact sets it.
     const std::size_t nm = model_.materials.size();
-    const std::uint16_t pmat = model_.powder.material;
-    auto law = [&](std::uint16_t other) -> const contact::ContactModel& {
-      return model_.models[static_cast<std::size_t>(model_.model_of_pair[pmat * nm + other])];
+    auto law = [&](std::uint16_t a, std::uint16_t b) -> const contact::ContactModel& {
+      return model_.models[static_cast<std::size_t>(model_.model_of_pair[a * nm + b])];
     };
-    double dt_crit = law(pmat).critical_dt(0.5 * m, 0.5 * r, kReferenceOverlap * 0.5 * r);
-    for (const std::uint16_t wall : {model_.die.wall_material, model_.die.punch_material})
-      dt_crit = std::min(dt_crit, law(wall).critical_dt(m, r, kReferenceOverlap * r));
+    double t_r = std::numeric_limits<double>::infinity();
+    double dt_crit = t_r;
+    const auto materials = powder_materials();
+    for (const std::uint16_t a : materials) {
+      const Material& pm = model_.materials[a];
+      t_r = std::min(t_r, contact::rayleigh_time(r, pm.elastic));
+      const double m = pm.elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+      for (const std::uint16_t b : materials) {
+        const double mb = model_.materials[b].elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+        dt_crit = std::min(dt_crit, law(a, b).critical_dt(m * mb / (m + mb), 0.5 * r,
+                                                          kReferenceOverlap * 0.5 * r));
+      }
+      for (const std::uint16_t wall : {model_.die.wall_material, model_.die.punch_material})
+        dt_crit = std::min(dt_crit, law(a, wall).critical_dt(m, r, kReferenceOverlap * r));
+    }
     if (dt) {
       s.dt = *dt;
       s.dt_auto = false;
@@ -1274,7 +1373,12 @@ private:
   // The smallest particle sets the time step and the skin.
   double powder_diameter() const {
     const Powder& p = model_.powder;
-    if (p.packing.empty()) return p.classes.empty() ? p.diameter : p.classes.front().diameter;
+    if (p.packing.empty()) {
+      if (p.classes.empty()) return p.diameter;
+      double d = p.classes.front().diameter; // a mixture's classes are not sorted
+      for (const auto& c : p.classes) d = std::min(d, c.diameter);
+      return d;
+    }
     double d = p.packing.front().diameter;
     for (const auto& q : p.packing) d = std::min(d, q.diameter);
     return d;
@@ -1324,12 +1428,13 @@ Model load_case(const std::string& path) {
 double particle_mass(const Model& model) {
   const auto& c = model.powder.classes;
   const double r = 0.5 * (c.empty() ? model.powder.diameter : c.front().diameter);
-  return model.materials[model.powder.material].elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+  const double rho =
+      c.empty() ? model.materials[model.powder.material].elastic.density : c.front().density;
+  return rho * (4.0 / 3.0) * kPi * r * r * r;
 }
 
 double powder_mass(const Model& model) {
-  return model.materials[model.powder.material].elastic.density *
-         powder::total_volume(model.powder.classes);
+  return powder::total_mass(model.powder.classes);
 }
 
 std::int64_t particle_count(const Model& model) {
@@ -1339,7 +1444,9 @@ std::int64_t particle_count(const Model& model) {
 
 double largest_diameter(const Model& model) {
   const auto& c = model.powder.classes;
-  return c.empty() ? model.powder.diameter : c.back().diameter;
+  double d = c.empty() ? model.powder.diameter : 0.0;
+  for (const auto& k : c) d = std::max(d, k.diameter); // a mixture's classes are not sorted
+  return d;
 }
 
 std::string describe_law(const contact::Law& law) {
@@ -1456,8 +1563,37 @@ std::string describe(const Model& m) {
     o += describe_law(m.models[k].law);
   }
   const auto& p = m.powder;
-  o += fmt::format("[powder]\nmaterial = \"{}\"\n", m.materials[p.material].name);
-  if (!p.packing_file.empty())
+  if (p.components > 0) {
+    // Per component: its mass share and number fractions of the resolved counts.
+    o += fmt::format("[powder]\ncount = {}  # total {:.6g} kg\n\n", particle_count(m),
+                     powder_mass(m));
+    const double total = powder::total_mass(p.classes);
+    std::vector<std::uint16_t> order;
+    for (const auto& c : p.classes)
+      if (std::find(order.begin(), order.end(), c.material) == order.end())
+        order.push_back(c.material);
+    for (const std::uint16_t mat : order) {
+      std::vector<powder::SizeClass> own;
+      for (const auto& c : p.classes)
+        if (c.material == mat) own.push_back(c);
+      const double n = static_cast<double>(powder::total_count(own));
+      o += fmt::format("[[powder.components]]\nmaterial = \"{}\"\nmass_fraction = {:.17g}  # asked "
+                       "{:.4g}\nfraction_basis = \"number\"\nsize_classes = [\n",
+                       m.materials[mat].name, powder::total_mass(own) / total, [&] {
+                         double w = 0.0;
+                         for (const auto& c : own) w += c.mass_fraction;
+                         return w;
+                       }());
+      for (const auto& c : own)
+        o += fmt::format("  {{ diameter = {:.17g}, fraction = {:.17g} }},  # {} particles\n",
+                         c.diameter, static_cast<double>(c.count) / n, c.count);
+      o += "]\n\n";
+    }
+  } else {
+    o += fmt::format("[powder]\nmaterial = \"{}\"\n", m.materials[p.material].name);
+  }
+  if (p.components > 0) {
+  } else if (!p.packing_file.empty())
     o += fmt::format("packing_file = \"{}\"\n\n", p.packing_file);
   else if (p.classes.size() == 1)
     o += fmt::format("diameter = {:g}\ncount = {}  # particle mass {:.6g} kg, total {:.6g} kg\n\n",

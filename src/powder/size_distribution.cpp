@@ -91,9 +91,9 @@ void assign_counts(std::vector<SizeClass>& classes, std::int64_t total) {
     ++classes[remainders[k].second].count;
 }
 
-void assign_counts_by_mass(std::vector<SizeClass>& classes, double total_mass, double density) {
+void assign_counts_by_mass(std::vector<SizeClass>& classes, double total_mass) {
   for (auto& c : classes) {
-    const double m = density * ball_volume(c.diameter);
+    const double m = c.density * ball_volume(c.diameter);
     c.count = std::llround(c.mass_fraction * total_mass / m);
     if (c.count == 0 && c.mass_fraction > 0.0) c.count = 1;
   }
@@ -115,11 +115,38 @@ double total_volume(const std::vector<SizeClass>& classes) {
   return v;
 }
 
-std::vector<double> particle_diameters(const std::vector<SizeClass>& classes) {
-  std::vector<double> d;
-  for (const auto& c : classes) d.insert(d.end(), static_cast<std::size_t>(c.count), c.diameter);
-  std::sort(d.begin(), d.end(), std::greater<>());
-  return d;
+double total_mass(const std::vector<SizeClass>& classes) {
+  double m = 0.0;
+  for (const auto& c : classes)
+    m += c.density * static_cast<double>(c.count) * ball_volume(c.diameter);
+  return m;
+}
+
+std::vector<SizeClass> mix(const std::vector<Component>& components) {
+  std::vector<SizeClass> out;
+  double number = 0.0;
+  for (const auto& comp : components)
+    for (SizeClass c : comp.classes) {
+      c.mass_fraction *= comp.mass_fraction;
+      c.material = comp.material;
+      c.density = comp.density;
+      c.number_fraction = c.mass_fraction / (c.density * ball_volume(c.diameter));
+      number += c.number_fraction;
+      out.push_back(c);
+    }
+  for (auto& c : out) c.number_fraction /= number;
+  return out;
+}
+
+std::vector<ParticleSpec> particle_list(const std::vector<SizeClass>& classes) {
+  std::vector<ParticleSpec> out;
+  for (const auto& c : classes)
+    out.insert(out.end(), static_cast<std::size_t>(c.count),
+               ParticleSpec{c.diameter, c.material, c.density});
+  std::stable_sort(out.begin(), out.end(), [](const ParticleSpec& a, const ParticleSpec& b) {
+    return a.diameter > b.diameter;
+  });
+  return out;
 }
 
 } // namespace tamp::powder

@@ -16,10 +16,25 @@ enum class Basis { number, mass };
 
 struct SizeClass {
   double diameter = 0.0;        // [m]
-  double number_fraction = 0.0; // q0 [-]
-  double mass_fraction = 0.0;   // q3 [-]
+  double number_fraction = 0.0; // q0 [-], of the whole powder
+  double mass_fraction = 0.0;   // q3 [-], of the whole powder
   std::int64_t count = 0;       // particles in the class
+  std::uint16_t material = 0;   // of a mixture's component (index into the case's materials)
+  double density = 0.0;         // of the material [kg/m^3]
 };
+
+// A mixture's component: its size classes (fractions within the component) and its share of the
+// powder's mass.
+struct Component {
+  std::vector<SizeClass> classes;
+  double mass_fraction = 1.0;
+  std::uint16_t material = 0;
+  double density = 0.0; // [kg/m^3]
+};
+
+// The classes of a mixture, with fractions of the whole powder: q3 = w_c q3_within, and
+// q0 proportional to q3 / (rho d^3) (the number of particles a mass share makes).
+std::vector<SizeClass> mix(const std::vector<Component>& components);
 
 // Classes from diameters and fractions in one basis (fractions normalised by the caller's check:
 // they must sum to 1). Fills both fraction columns; counts stay 0.
@@ -42,17 +57,23 @@ std::vector<SizeClass> classes_from_cumulative(const std::vector<double>& sizes,
 // counts sum to N exactly.
 void assign_counts(std::vector<SizeClass>& classes, std::int64_t total);
 
-// Integer counts for a total mass: each class gets round(q3_k M / m_k) particles of mass m_k, so
-// its mass is within half a particle's mass of q3_k M (every class with weight keeps at least
-// one particle).
-void assign_counts_by_mass(std::vector<SizeClass>& classes, double total_mass, double density);
+// Integer counts for a total mass: each class gets round(q3_k M / m_k) particles of mass m_k (its
+// own density), so its mass is within half a particle's mass of q3_k M (every class with weight
+// keeps at least one particle).
+void assign_counts_by_mass(std::vector<SizeClass>& classes, double total_mass);
 
-// Sum of counts, and of the particles' volumes [m^3].
+// Sum of counts, of the particles' volumes [m^3] and of their masses [kg].
 std::int64_t total_count(const std::vector<SizeClass>& classes);
 double total_volume(const std::vector<SizeClass>& classes);
+double total_mass(const std::vector<SizeClass>& classes);
 
-// One diameter per particle, largest first (random sequential insertion places big spheres
-// before small ones: a denser fill with fewer rejected draws).
-std::vector<double> particle_diameters(const std::vector<SizeClass>& classes);
+// One entry per particle, largest first (random sequential insertion places big spheres before
+// small ones: a denser fill with fewer rejected draws); equal diameters keep the classes' order.
+struct ParticleSpec {
+  double diameter = 0.0;
+  std::uint16_t material = 0;
+  double density = 0.0;
+};
+std::vector<ParticleSpec> particle_list(const std::vector<SizeClass>& classes);
 
 } // namespace tamp::powder

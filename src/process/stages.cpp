@@ -55,13 +55,14 @@ public:
     region.z_low = c.world.walls[c.die.lower].point.z;
     region.z_high =
         region.z_low + solid / (spec_.packing_fraction * M_PI * inner * inner) + 2.0 * r;
-    const std::vector<double> diameters = powder::particle_diameters(m.powder.classes);
+    const std::vector<powder::ParticleSpec> particles = powder::particle_list(m.powder.classes);
+    std::vector<double> diameters;
+    for (const auto& q : particles) diameters.push_back(q.diameter);
     const auto x =
         powder::insert_random_sequential(region, diameters, 0.02 * diameters.back(), c.rng);
-    const double rho = m.materials[m.powder.material].elastic.density;
     for (std::size_t k = 0; k < x.size(); ++k)
-      c.world.add_particle(static_cast<std::int64_t>(k + 1), x[k], 0.5 * diameters[k], rho,
-                           m.powder.material);
+      c.world.add_particle(static_cast<std::int64_t>(k + 1), x[k], 0.5 * diameters[k],
+                           particles[k].density, particles[k].material);
   }
   bool done(StageContext&) override { return true; }
   double progress(const StageContext&) const override { return 1.0; }

@@ -76,13 +76,14 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
                    s.particles, s.lost_particles, num(s.total_mass));
   // The size classes as resolved (a packing file brings its own particles).
   if (model.powder.packing.empty()) {
-    const double rho = model.materials[model.powder.material].elastic.density;
     o += "  \"size_classes\": [";
     for (std::size_t k = 0; k < model.powder.classes.size(); ++k) {
       const auto& c = model.powder.classes[k];
-      o += fmt::format("{}\n    {{\"diameter_m\": {}, \"count\": {}, \"mass_kg\": {}}}",
-                       k ? "," : "", num(c.diameter), c.count,
-                       num(rho * M_PI / 6.0 * c.diameter * c.diameter * c.diameter *
+      o += fmt::format("{}\n    {{\"material\": {}, \"diameter_m\": {}, \"count\": {}, "
+                       "\"mass_kg\": {}}}",
+                       k ? "," : "", json_string(model.materials[c.material].name), num(c.diameter),
+                       c.count,
+                       num(c.density * M_PI / 6.0 * c.diameter * c.diameter * c.diameter *
                            static_cast<double>(c.count)));
     }
     o += "\n  ],\n";

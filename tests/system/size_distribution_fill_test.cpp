@@ -56,3 +56,42 @@ TEST(SizeDistributionFill, ClassesMassesAndNoOverlaps) {
   const engine::World again = test::filled_world(model, die2);
   for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(again.particles.x[i], p.x[i]);
 }
+
+TEST(SizeDistributionFill, MixtureByMassFraction) {
+  // examples/mixture_blend.toml: 70 wt% excipient of one size and 30 wt% drug of three classes.
+  const io::Model model =
+      io::parse_case(test::read_text(std::string(TAMP_SOURCE_DIR) + "/examples/mixture_blend.toml"),
+                     "mixture_blend.toml", std::string(TAMP_SOURCE_DIR) + "/examples");
+  ASSERT_EQ(model.powder.components, 2u);
+  ASSERT_EQ(model.powder.classes.size(), 4u);
+  analysis::DieWalls die;
+  const engine::World world = test::filled_world(model, die);
+  const auto& p = world.particles;
+  ASSERT_EQ(static_cast<std::int64_t>(p.size()), io::particle_count(model));
+
+  // Each material's mass is its share of the 1 g within one particle of its largest class; every
+  // particle has its class's material and density.
+  std::map<std::uint16_t, double> mass_of;
+  std::map<std::uint16_t, double> largest;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mass_of[p.material[i]] += p.mass[i];
+    largest[p.material[i]] = std::max(largest[p.material[i]], p.mass[i]);
+    const double rho = model.materials[p.material[i]].elastic.density;
+    EXPECT_NEAR(p.mass[i], rho * 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3), 1e-12 * p.mass[i]);
+  }
+  const std::uint16_t excipient = model.powder.classes.front().material;
+  const std::uint16_t drug = model.powder.classes.back().material;
+  ASSERT_NE(excipient, drug);
+  EXPECT_LE(std::abs(mass_of[excipient] - 0.7e-3), largest[excipient]);
+  EXPECT_LE(std::abs(mass_of[drug] - 0.3e-3), 3.0 * largest[drug]); // three classes
+  for (const auto& c : model.powder.classes) {
+    std::int64_t n = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      n += p.material[i] == c.material && std::abs(2.0 * p.radius[i] - c.diameter) < 1e-12;
+    EXPECT_EQ(n, c.count) << c.diameter;
+  }
+  // No overlaps.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      ASSERT_GE(norm(p.x[j] - p.x[i]), p.radius[i] + p.radius[j]) << i << " " << j;
+}

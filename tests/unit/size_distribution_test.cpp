@@ -40,7 +40,8 @@ TEST(SizeDistribution, MassPerClassIsWithinOneParticle) {
   std::vector<double> f(10, 0.1);
   auto c = powder::classes_from_fractions(kSeed002, f, Basis::mass);
   const double rho = 1300.0, total = 1.23e-3; // seed 002: 1.23 g, 1300 kg/m^3
-  powder::assign_counts_by_mass(c, total, rho);
+  for (auto& k : c) k.density = rho;
+  powder::assign_counts_by_mass(c, total);
   for (const auto& k : c) {
     const double m = rho * ball(k.diameter);
     EXPECT_LE(std::abs(static_cast<double>(k.count) * m - 0.1 * total), m) << k.diameter;
@@ -74,8 +75,40 @@ TEST(SizeDistribution, CumulativeCurveGivesOneClassPerInterval) {
 TEST(SizeDistribution, DiametersAreLargestFirst) {
   auto c = powder::classes_from_fractions({1e-3, 2e-3}, {0.5, 0.5}, Basis::number);
   powder::assign_counts(c, 5);
-  const auto d = powder::particle_diameters(c);
+  const auto d = powder::particle_list(c);
   ASSERT_EQ(d.size(), 5u);
-  EXPECT_EQ(d.front(), 2e-3);
-  EXPECT_EQ(d.back(), 1e-3);
+  EXPECT_EQ(d.front().diameter, 2e-3);
+  EXPECT_EQ(d.back().diameter, 1e-3);
+}
+
+TEST(SizeDistribution, MixtureByMassFraction) {
+  // Seed 000's composite cathode, scaled: 70 wt% active material (dense, large) and 30 wt% solid
+  // electrolyte (light, small).
+  powder::Component am{powder::classes_from_fractions({12e-6}, {1.0}, Basis::number), 0.7, 0,
+                       4700.0};
+  powder::Component se{powder::classes_from_fractions({3e-6, 5e-6}, {0.5, 0.5}, Basis::mass), 0.3,
+                       1, 1900.0};
+  auto c = powder::mix({am, se});
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_DOUBLE_EQ(c[0].mass_fraction, 0.7);
+  EXPECT_DOUBLE_EQ(c[1].mass_fraction, 0.15);
+  EXPECT_EQ(c[1].material, 1);
+  double q0 = 0.0;
+  for (const auto& k : c) q0 += k.number_fraction;
+  EXPECT_NEAR(q0, 1.0, 1e-12);
+  // Number per mass share: q0 ~ q3 / (rho d^3).
+  EXPECT_NEAR(c[1].number_fraction / c[0].number_fraction,
+              (0.15 / (1900.0 * 27.0)) / (0.7 / (4700.0 * 1728.0)), 1e-9);
+  const double total = 2e-9; // 2 ug
+  powder::assign_counts_by_mass(c, total);
+  for (const auto& k : c) {
+    const double m = k.density * ball(k.diameter);
+    EXPECT_LE(std::abs(static_cast<double>(k.count) * m - k.mass_fraction * total), 0.5 * m);
+  }
+  EXPECT_NEAR(powder::total_mass(c), total, 0.01 * total);
+  // Largest first; the small classes keep their material.
+  const auto list = powder::particle_list(c);
+  EXPECT_EQ(list.front().material, 0);
+  EXPECT_EQ(list.back().material, 1);
+  EXPECT_EQ(list.back().density, 1900.0);
 }
