@@ -46,7 +46,7 @@ struct PackedParticle {
 };
 
 struct Powder {
-  std::uint16_t material = 0; // of every particle, or of a mixture's first component
+  std::uint16_t material = 0;        // of every particle, or of a mixture's first component
   double diameter = 0.0;             // [m]
   std::optional<std::int64_t> count; // number of particles, or
   std::optional<double> mass;        // total mass [kg]
@@ -54,7 +54,7 @@ struct Powder {
   std::vector<powder::SizeClass> classes;
   powder::Basis basis = powder::Basis::number; // of the fractions as given
   std::size_t components = 0; // a mixture's components (0: one material, `material`)
-  std::string packing_file; // initial particles from a file instead of a fill stage
+  std::string packing_file;   // initial particles from a file instead of a fill stage
   std::vector<PackedParticle> packing;
 };
 
