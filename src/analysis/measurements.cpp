@@ -39,7 +39,7 @@ double compact_radius(const engine::ParticleStore& p) {
 
 double potential_energy(const engine::World& w, double z_ref) {
   const auto& p = w.particles;
-  const Vec3 g = w.settings().gravity;
+  const Vec3 g = (1.0 / w.settings().mass_scale) * w.settings().gravity; // on the real mass
   return engine::deterministic_sum<double>(p.size(), [&](std::size_t i) {
     return -p.mass[i] * dot(g, p.x[i] - Vec3{0.0, 0.0, z_ref});
   });
@@ -66,6 +66,20 @@ Measurements measure(const engine::World& world, const DieWalls& die, double sol
                         (2.0 * 3.14159265358979323846 * die.radius * m.bed_height);
   }
   m.kinetic_energy = world.kinetic_energy();
+  m.velocity_capped = world.capped_particles();
+  // The inertial number I = gamma_dot d sqrt(rho / p) of the bed's compression (gamma_dot the
+  // punches' closing speed over the bed height, d the mean diameter, rho the particles' density
+  // as the dynamics see it, with mass scaling): I < 1e-3 is quasi-static.
+  const double p_max = std::max(m.upper_pressure, m.lower_pressure);
+  if (n > 0 && m.bed_height > 0 && p_max > 0) {
+    const auto& q = world.particles;
+    const Vec3 sums = engine::deterministic_sum<Vec3>(n, [&](std::size_t i) {
+      return Vec3{q.mass[i], 2.0 * q.radius[i], 0.0};
+    });
+    const double rho = sums.x / solid, d = sums.y / static_cast<double>(n);
+    const double rate = std::abs(walls[die.upper].speed - walls[die.lower].speed) / m.bed_height;
+    m.inertial_number = rate * d * std::sqrt(rho / p_max);
+  }
   m.potential_energy = potential_energy(world, m.lower_z);
   m.contacts = world.touching_pairs();
   for (const auto& w : walls) m.wall_contacts += w.contacts;

@@ -23,15 +23,17 @@ struct Measurements {
   double upper_force = 0.0,
          lower_force = 0.0; // compressive force on each punch [N], >= 0 when pressed
   double upper_pressure = 0.0, lower_pressure = 0.0, mean_pressure = 0.0; // [Pa]
-  double wall_pressure = 0.0;    // mean radial pressure on the die wall over the bed height [Pa]
-  double bed_height = 0.0;       // top of the highest particle above the lower punch [m]
-  double relative_density = 0.0; // solid volume / (die area x bed height) [-]
-  double kinetic_energy = 0.0;   // translational + rotational [J]
-  double potential_energy = 0.0; // gravitational, above the lower punch [J]
-  std::size_t contacts = 0;      // particle-particle contacts
-  std::size_t wall_contacts = 0; // particle-wall contacts (all walls)
-  double coordination = 0.0;     // 2 x particle-particle contacts / particles
-  double platen_force = 0.0;     // diametral test: mean force of the compact on its platens [N]
+  double wall_pressure = 0.0;      // mean radial pressure on the die wall over the bed height [Pa]
+  double bed_height = 0.0;         // top of the highest particle above the lower punch [m]
+  double relative_density = 0.0;   // solid volume / (die area x bed height) [-]
+  double kinetic_energy = 0.0;     // translational + rotational [J]
+  double potential_energy = 0.0;   // gravitational, above the lower punch [J]
+  std::size_t contacts = 0;        // particle-particle contacts
+  std::size_t wall_contacts = 0;   // particle-wall contacts (all walls)
+  double coordination = 0.0;       // 2 x particle-particle contacts / particles
+  double platen_force = 0.0;       // diametral test: mean force of the compact on its platens [N]
+  double inertial_number = 0.0;    // of the compression between the punches [-]
+  std::size_t velocity_capped = 0; // particles slowed to the velocity cap in the last step
 };
 
 double solid_volume(const engine::ParticleStore& p);

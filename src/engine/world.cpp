@@ -39,7 +39,7 @@ void World::add_wall(Wall w) {
 
 void World::add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                          std::uint16_t material) {
-  particles.add(id, x, radius, density, material);
+  particles.add(id, x, radius, density * settings_.mass_scale, material);
   for (auto& wc : wall_contacts_) {
     wc.state.emplace_back();
     wc.touching.push_back(0);
@@ -294,7 +294,7 @@ void World::gather_forces() {
   auto& p = particles;
   const auto& c = contacts_;
   const std::size_t n = p.size();
-  const Vec3 g = settings_.gravity;
+  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = p.mass[i] * g;
@@ -339,15 +339,22 @@ void World::step() {
   for (auto& w : walls) w.move_to(time_);
   compute_forces();
   double vmax2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n >= kParallelMin)
+  const double cap = settings_.velocity_cap;
+  std::size_t capped = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += (half / p.mass[i]) * p.force[i];
     p.omega[i] += (half / p.inertia[i]) * p.torque[i];
     // NaN compares false: !(a <= b) catches it as a runaway.
     const double v2 = norm2(p.v[i]);
     vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
+    if (cap > 0.0 && v2 > cap * cap) {
+      p.v[i] *= cap / std::sqrt(v2);
+      ++capped;
+    }
   }
-  max_speed2_ = vmax2;
+  max_speed2_ = vmax2; // before the cap: a runaway is still seen
+  capped_ = capped;
 }
 
 double World::kinetic_energy() const {

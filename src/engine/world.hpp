@@ -34,6 +34,10 @@ struct EngineSettings {
   double dt = 0.0;   // [s]
   Vec3 gravity;      // [m/s^2]
   double skin = 0.0; // Verlet skin [m]
+  // Quasi-static acceleration (seed 004): particle masses and inertias are this many times the
+  // real ones; gravity still pulls on the real mass.
+  double mass_scale = 1.0;
+  double velocity_cap = 0.0; // > 0: no particle moves faster than this [m/s] (a numerical device)
 };
 
 class World {
@@ -45,6 +49,7 @@ public:
   std::vector<Wall> walls;
 
   void add_wall(Wall w);
+  // `density` is the material's; the particle gets density x mass_scale.
   void add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                     std::uint16_t material);
   // Removes particles (by slot) with their contacts; returns their ids. Only for cases that allow
@@ -74,6 +79,7 @@ public:
   }
   std::size_t wall_index(const std::string& name) const;
 
+  std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
 
   // Throws RunError naming the particle or contact, the law, the time and a likely cause if the
@@ -113,6 +119,7 @@ private:
   double max_overlap_ratio_ = 0.0; // of the last force evaluation
   bool cohesive_ = false;          // some law acts beyond contact (JKR): open pairs are checked
   double max_speed2_ = 0.0;        // of the last step
+  std::size_t capped_ = 0;         // particles slowed to the velocity cap in the last step
 };
 
 } // namespace tamp::engine

@@ -68,6 +68,7 @@ void World::save(BinaryWriter& out) const {
   out.put(steps_);
   out.put(rebuilds_);
   out.put<std::uint64_t>(touching_pairs_);
+  out.put<std::uint64_t>(capped_);
 }
 
 void World::load(BinaryReader& in) {
@@ -111,6 +112,7 @@ void World::load(BinaryReader& in) {
   in.get(steps_);
   in.get(rebuilds_);
   touching_pairs_ = in.get<std::uint64_t>();
+  capped_ = in.get<std::uint64_t>();
   time_ = static_cast<double>(steps_) * settings_.dt;
 }
 

@@ -1309,7 +1309,31 @@ private:
                           .value_or(s.max_overlap);
       s.max_speed = r.quantity("max_speed", Dimension::velocity, Need::optional, Bounds::positive())
                         .value_or(s.max_speed);
+      s.mass_scaling = r.quantity("mass_scaling", Dimension::dimensionless, Need::optional,
+                                  Bounds{1.0, 1e15, false, false})
+                           .value_or(1.0);
+      s.velocity_cap =
+          r.quantity("velocity_cap", Dimension::velocity, Need::optional, Bounds::positive())
+              .value_or(0.0);
+      if (s.velocity_cap > 0 && s.velocity_cap >= s.max_speed)
+        r.error("velocity_cap", fmt::format("{:g} m/s is not below max_speed = {:g} m/s, the speed "
+                                            "that stops the run as an instability",
+                                            s.velocity_cap, s.max_speed));
       r.finish();
+      if (s.mass_scaling > 1.0)
+        for (const auto& st : model_.stages)
+          if (st.name == "settle" || st.name == "eject") {
+            model_.warnings.push_back(fmt::format(
+                "mass_scaling = {:g} slows every motion under gravity by that factor (gravity "
+                "pulls on the real mass): the '{}' stage will take that much longer",
+                s.mass_scaling, st.name));
+            break;
+          }
+      if (s.velocity_cap > 0)
+        model_.warnings.push_back(fmt::format(
+            "velocity_cap = {:g} m/s removes momentum from faster particles: check the "
+            "velocity_capped column of timeseries.csv stays near 0 where results are read",
+            s.velocity_cap));
     }
     if (!diag_.ok()) return;
     const double r = 0.5 * powder_diameter();
@@ -1339,12 +1363,15 @@ private:
     double t_r = std::numeric_limits<double>::infinity();
     double dt_crit = t_r;
     const auto materials = powder_materials();
+    const double scale = s.mass_scaling; // the dynamics see the scaled masses
     for (const std::uint16_t a : materials) {
-      const Material& pm = model_.materials[a];
-      t_r = std::min(t_r, contact::rayleigh_time(r, pm.elastic));
-      const double m = pm.elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+      contact::ElasticMaterial scaled = model_.materials[a].elastic;
+      scaled.density *= scale;
+      t_r = std::min(t_r, contact::rayleigh_time(r, scaled));
+      const double m = scaled.density * (4.0 / 3.0) * kPi * r * r * r;
       for (const std::uint16_t b : materials) {
-        const double mb = model_.materials[b].elastic.density * (4.0 / 3.0) * kPi * r * r * r;
+        const double mb =
+            scale * model_.materials[b].elastic.density * (4.0 / 3.0) * kPi * r * r * r;
         dt_crit = std::min(dt_crit, law(a, b).critical_dt(m * mb / (m + mb), 0.5 * r,
                                                           kReferenceOverlap * 0.5 * r));
       }
@@ -1539,8 +1566,11 @@ std::string describe(const Model& m) {
   o += fmt::format("gravity = [{:g}, {:g}, {:g}]\nskin = {:.6g}\n", s.gravity.x, s.gravity.y,
                    s.gravity.z, s.skin);
   o += fmt::format("unsafe_time_step = {}\nmax_overlap = {:g}  # of R*\nmax_speed = {:g}\n"
-                   "allow_lost_particles = {}\n\n",
-                   s.unsafe_time_step, s.max_overlap, s.max_speed, s.allow_lost_particles);
+                   "allow_lost_particles = {}\nmass_scaling = {:g}\n",
+                   s.unsafe_time_step, s.max_overlap, s.max_speed, s.allow_lost_particles,
+                   s.mass_scaling);
+  o += s.velocity_cap > 0 ? fmt::format("velocity_cap = {:g}\n\n", s.velocity_cap)
+                          : "# velocity_cap: none\n\n";
   for (const auto& mat : m.materials) {
     o += fmt::format(
         "[materials.{}]\ndensity = {:g}\nyoungs_modulus = {:g}\npoisson_ratio = {:g}\n", mat.name,

@@ -180,6 +180,10 @@ struct Simulation {
   double max_overlap = 0.5;      // instability: an overlap above this fraction of R* [-]
   double max_speed = 50.0;       // instability: a particle faster than this [m/s]
   bool allow_lost_particles = false; // remove (and report) particles that leave the die
+  // Quasi-static acceleration (seed 004): masses x mass_scaling (gravity on the real mass), and
+  // an optional cap on particle speeds [m/s] (0: none).
+  double mass_scaling = 1.0;
+  double velocity_cap = 0.0;
 };
 
 // A parameter study: the case run once per value of one stage parameter, each into its own

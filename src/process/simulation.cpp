@@ -40,6 +40,8 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   engine::EngineSettings settings;
   settings.dt = model.simulation.dt;
   settings.gravity = model.simulation.gravity;
+  settings.mass_scale = model.simulation.mass_scaling;
+  settings.velocity_cap = model.simulation.velocity_cap;
   settings.skin = model.simulation.skin;
   engine::World world(settings, model.materials.size(), model.models, model.model_of_pair);
   const io::Die& d = model.die;
@@ -449,6 +451,7 @@ private:
     summary_.particles = world_.particles.size();
     summary_.total_mass = 0.0;
     for (const double m : world_.particles.mass) summary_.total_mass += m;
+    summary_.total_mass /= model_.simulation.mass_scaling; // the real mass
     summary_.steps = world_.steps();
     summary_.particle_steps_per_second =
         summary_.wall_clock > 0 ? static_cast<double>(summary_.particles) *

@@ -140,13 +140,24 @@ TEST(Ejection, CompactLeavesTheDieWholeAndFailsInADiametralTest) {
   double relax_kinetic = -1.0;
   std::istringstream rows(series);
   std::string line;
-  std::getline(rows, line); // header: platen_force_N is the last column, kinetic energy the 13th
-  while (std::getline(rows, line)) {
+  std::getline(rows, line); // the header: find the columns by name
+  auto cells_of = [](const std::string& text) {
     std::vector<std::string> cells;
-    std::istringstream cell(line);
+    std::istringstream cell(text);
     for (std::string c; std::getline(cell, c, ',');) cells.push_back(c);
-    if (cells[1] == "diametral") platen.push_back(std::stod(cells.back()));
-    if (cells[1] == "relax") relax_kinetic = std::stod(cells[12]);
+    return cells;
+  };
+  const auto header = cells_of(line);
+  auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(at, header.end()) << name;
+    return static_cast<std::size_t>(at - header.begin());
+  };
+  const std::size_t platen_column = column("platen_force_N"), kinetic = column("kinetic_energy_J");
+  while (std::getline(rows, line)) {
+    const auto cells = cells_of(line);
+    if (cells[1] == "diametral") platen.push_back(std::stod(cells[platen_column]));
+    if (cells[1] == "relax") relax_kinetic = std::stod(cells[kinetic]);
   }
   ASSERT_GT(platen.size(), 10u);
   const double peak = *std::max_element(platen.begin(), platen.end());
