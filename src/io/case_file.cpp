@@ -857,10 +857,9 @@ private:
         st.spec = s;
       } else if (*name == "press") {
         PressStage p;
-        p.punch = r.string("punch", Need::optional).value_or("upper");
-        if (p.punch != "upper")
-          r.error("punch",
-                  fmt::format("only the 'upper' punch can press so far, got '{}'", p.punch));
+        p.punch = choice<std::string>(r, "punch",
+                                      {{"upper", "upper"}, {"lower", "lower"}, {"both", "both"}})
+                      .value_or("upper");
         p.velocity =
             r.quantity("velocity", Dimension::velocity, Need::optional, Bounds::positive());
         if (const auto prof = r.string("profile", Need::optional)) {
@@ -897,6 +896,14 @@ private:
           r.error("servo_response_time",
                   "a servo approach needs a 'velocity' (its maximum speed) and a "
                   "'target_force' or 'target_pressure'");
+        if (p.punch != "upper" && p.servo_response_time)
+          r.error("servo_response_time",
+                  "the servo drives the upper punch only: punch = \"upper\"");
+        if (p.punch != "upper" && p.target_position)
+          r.error("target_position",
+                  fmt::format("is the upper punch's height: a press with punch = \"{}\" needs a "
+                              "'target_force' or 'target_pressure'",
+                              p.punch));
         p.max_duration =
             r.quantity("max_duration", Dimension::time, Need::optional, Bounds::positive())
                 .value_or(p.max_duration);

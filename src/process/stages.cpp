@@ -22,6 +22,17 @@ engine::Wall& upper(StageContext& c) {
   return c.world.walls[c.die.upper];
 }
 
+engine::Wall& lower(StageContext& c) {
+  return c.world.walls[c.die.lower];
+}
+
+engine::WallMotion moving_at(double speed) {
+  engine::WallMotion m;
+  m.kind = engine::WallMotion::Kind::velocity;
+  m.velocity = speed;
+  return m;
+}
+
 void hold_wall_here(engine::Wall& w, double t) {
   w.set_motion(engine::WallMotion{}, t);
 }
@@ -126,8 +137,10 @@ private:
   std::string ended_by_;
 };
 
-// press: the upper punch moves down at a constant speed or along a displacement-time profile,
-// until a target position, force or mean pressure (or the end of the profile).
+// press: single action (the upper punch moves down, the lower one is the die's floor), the lower
+// punch alone moving up, or double action (both move towards each other, each at the speed or
+// along the profile), until a target position (upper punch), force or mean pressure, or the end of
+// the profile. The force is that of the moving punch, or the mean of both in double action.
 class Press final : public Stage {
 public:
   explicit Press(const io::PressStage& s) : spec_(s) {}
@@ -137,30 +150,19 @@ public:
     const double start = analysis::bed_top(c.world.particles) + spec_.start_gap;
     if (punch.point.z > start) punch.point.z = start;
     start_z_ = punch.point.z;
-    engine::WallMotion motion;
-    if (spec_.velocity) {
-      motion.kind = engine::WallMotion::Kind::velocity;
-      motion.velocity = -*spec_.velocity;
-    } else {
-      motion.kind = engine::WallMotion::Kind::table;
-      std::vector<double> down;
-      for (const double y : spec_.profile_table.y())
-        down.push_back(-y); // displacement into the die
-      motion.table = Table1D(spec_.profile_table.x(), std::move(down));
-    }
-    punch.set_motion(std::move(motion), c.world.time());
-    punch.move_to(c.world.time());
+    if (moves_upper()) drive(punch, -1.0, c.world.time());
+    if (moves_lower()) drive(lower(c), 1.0, c.world.time());
   }
   bool done(StageContext& c) override {
     const engine::Wall& punch = upper(c);
-    const double force = punch.force.z;
+    const double force = moving_force(c);
     const double pressure = force / c.die.punch_area();
     last_force_ = force;
     last_z_ = punch.point.z;
     if (punch.point.z <= c.world.walls[c.die.lower].point.z)
       throw RunError(
-          fmt::format("press: the upper punch reached the lower punch at t = {:.6g} s "
-                      "without reaching its target: the target is unreachable for this powder",
+          fmt::format("press: the punches met at t = {:.6g} s without reaching the target: the "
+                      "target is unreachable for this powder",
                       c.world.time()));
     if (spec_.target_position && punch.point.z <= *spec_.target_position)
       return finish(c, "target position reached");
@@ -205,9 +207,32 @@ public:
   }
 
 private:
+  bool moves_upper() const { return spec_.punch != "lower"; }
+  bool moves_lower() const { return spec_.punch != "upper"; }
+  // Into the powder: sign -1 for the upper punch (down), +1 for the lower one (up).
+  void drive(engine::Wall& punch, double sign, double t) const {
+    engine::WallMotion motion;
+    if (spec_.velocity) {
+      motion.kind = engine::WallMotion::Kind::velocity;
+      motion.velocity = sign * *spec_.velocity;
+    } else {
+      motion.kind = engine::WallMotion::Kind::table;
+      std::vector<double> into;
+      for (const double y : spec_.profile_table.y()) into.push_back(sign * y);
+      motion.table = Table1D(spec_.profile_table.x(), std::move(into));
+    }
+    punch.set_motion(std::move(motion), t);
+    punch.move_to(t);
+  }
+  double moving_force(const StageContext& c) const {
+    const double up = c.world.walls[c.die.upper].force.z,
+                 down = -c.world.walls[c.die.lower].force.z;
+    return spec_.punch == "upper" ? up : spec_.punch == "lower" ? down : 0.5 * (up + down);
+  }
   bool finish(StageContext& c, std::string why) {
     ended_by_ = std::move(why);
     hold_wall_here(upper(c), c.world.time());
+    hold_wall_here(lower(c), c.world.time());
     return true;
   }
   io::PressStage spec_;
@@ -312,17 +337,6 @@ private:
   double free_since_ = -1.0, start_force_ = 0.0;
   std::string ended_by_;
 };
-
-engine::Wall& lower(StageContext& c) {
-  return c.world.walls[c.die.lower];
-}
-
-engine::WallMotion moving_at(double speed) {
-  engine::WallMotion m;
-  m.kind = engine::WallMotion::Kind::velocity;
-  m.velocity = speed;
-  return m;
-}
 
 // eject: the lower punch rises at a constant speed until its face is level with the die's rim, the
 // upper punch withdrawing ahead of the compact. The force the lower punch needs is the ejection

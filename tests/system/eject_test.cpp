@@ -53,8 +53,9 @@ struct StageRunner {
   process::StageContext ctx;
 };
 
-// Lower over upper punch force at the end of a press to 0.3 MPa, with die-wall friction mu.
-double lower_over_upper(double mu) {
+// Lower over upper punch force at the end of a press to 0.3 MPa, with die-wall friction mu, by
+// the upper punch (single action) or by both (double action).
+double lower_over_upper(double mu, const std::string& punch = "upper") {
   std::string text = data("small_die.toml");
   // The punches get their own material, so that only the die wall's friction changes.
   text = replaced(text, "[[contacts]]\npair = [\"powder\", \"steel\"]",
@@ -66,17 +67,31 @@ double lower_over_upper(double mu) {
                   "friction = " + std::to_string(mu) + "\nrolling_friction = 0.0\n\n[powder]");
   text = replaced(text, "material = \"steel\"\n\n[[process]]",
                   "material = \"steel\"\npunch_material = \"punch\"\n\n[[process]]");
+  if (punch != "upper")
+    text = replaced(text, "stage = \"press\"\n", "stage = \"press\"\npunch = \"" + punch + "\"\n");
   const io::Model model = io::parse_case(text, "friction.toml", "");
   StageRunner r(model);
   for (std::size_t s = 0; s < 3; ++s) r.run(s); // fill, settle, press
   const double upper = r.world.walls[r.die.upper].force.z;
   const double lower = -r.world.walls[r.die.lower].force.z;
-  std::printf("die-wall friction %.2f: upper %.4f N, lower %.4f N, ratio %.4f\n", mu, upper, lower,
-              lower / upper);
+  std::printf("die-wall friction %.2f, %s: upper %.4f N, lower %.4f N, ratio %.4f\n", mu,
+              punch.c_str(), upper, lower, lower / upper);
   return lower / upper;
 }
 
 } // namespace
+
+TEST(DieWallFrictionSlow, DoubleActionLoadsBothPunchesAlike) {
+  // Each punch presses its half of the bed: the wall's friction no longer stands between the
+  // moving punch and the other, and the two forces come close (single action: 0.52 at 0.3).
+  const double single = lower_over_upper(0.3), both = lower_over_upper(0.3, "both"),
+               lower = lower_over_upper(0.3, "lower");
+  EXPECT_GT(both, single + 0.2);
+  EXPECT_GT(both, 0.8);
+  EXPECT_LT(both, 1.25);
+  // The lower punch alone: the mirror of single action, the upper punch now the passive one.
+  EXPECT_GT(lower, 1.0 / single - 0.4);
+}
 
 TEST(DieWallFrictionSlow, LowerPunchCarriesLessAsWallFrictionGrows) {
   const double none = lower_over_upper(0.0), some = lower_over_upper(0.3),
