@@ -106,10 +106,15 @@ struct Storakers {
     return {s.delta_max, s.force_max, s.delta_el, s.p0, s.bonded};
   }
 
-  // Hertz is the stiffest branch (the similarity branch is softer beyond delta_e, and unloading
-  // is Hertz in the shifted overlap d~ <= delta).
+  // Hertz is the stiffest compressive branch (the similarity branch is softer beyond delta_e, and
+  // unloading is Hertz in the shifted overlap d~ <= delta); a bond can be stiffer still: its
+  // steepest slope pi R s0 max|e'|, with s0 = c_b p0 of a contact loaded to this overlap.
   static double critical_dt(const Params& p, double m_eff, double r_eff, double overlap) noexcept {
-    return 2.0 * std::sqrt(m_eff / (2.0 * p.e_eff * std::sqrt(r_eff * overlap)));
+    const double hertz = 2.0 * std::sqrt(m_eff / (2.0 * p.e_eff * std::sqrt(r_eff * overlap)));
+    if (p.bond_ratio <= 0.0) return hertz;
+    const double s0 = p.bond_ratio * loading(p, r_eff, overlap).pressure;
+    const double k_bond = M_PI * r_eff * s0 * max_bond_slope(p);
+    return std::min(hertz, 2.0 * std::sqrt(m_eff / k_bond));
   }
 
   // How far beyond contact (> 0, in m) a bond can hold: cutoff x_c R.
@@ -138,6 +143,16 @@ struct Storakers {
     const double u = x / p.bond_length;
     return p.bond_function == BondFunction::universal ? -u * std::exp(1.0 + u) : std::exp(u);
   }
+  // de/dx, and the largest |de/dx| (at x = 0 for both functions: e/x_c and 1/x_c).
+  static double bond_slope(const Params& p, double x) noexcept {
+    const double u = x / p.bond_length;
+    return (p.bond_function == BondFunction::universal ? -(1.0 + u) * std::exp(1.0 + u)
+                                                       : std::exp(u)) /
+           p.bond_length;
+  }
+  static double max_bond_slope(const Params& p) noexcept {
+    return (p.bond_function == BondFunction::universal ? M_E : 1.0) / p.bond_length;
+  }
 };
 
 // Valid for any overlap while the contact is bonded (the bond acts beyond contact).
@@ -165,7 +180,11 @@ evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics
       if (s.bonded != 0.0 && x < -p.bond_cutoff * p.bond_length) next.bonded = 0.0; // broken
       const double s0 = p.bond_ratio * s.p0;
       fe = next.bonded != 0.0 ? -M_PI * r * r * s0 * Storakers::bond_shape(p, x) : 0.0;
-      stiffness = 0.0, radius = 0.0;
+      // The bond's stiffness |dF/d(delta)| = pi R s0 |e'| gives it the damping of the other
+      // branches (a DEM addition: seed 001's quasi-static law has none) and counts in a punch's
+      // summed stiffness; undamped, a stiff bond rings without end.
+      stiffness = next.bonded != 0.0 ? std::abs(M_PI * r * s0 * Storakers::bond_slope(p, x)) : 0.0;
+      radius = 0.0;
     }
   }
   const double cn = 2.0 * kSqrt5Over6 * p.beta * std::sqrt(stiffness * k.m_eff);

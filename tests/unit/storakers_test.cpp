@@ -189,3 +189,37 @@ TEST(Storakers, SymmetryAndProbePurity) {
   const auto [residual, force] = test::swap_residual(p, s, k);
   EXPECT_NEAR(residual, 0.0, 1e-15 * force);
 }
+
+TEST(Storakers, BondStiffnessIsTheSlopeAndBoundsTheTimeStep) {
+  const double cb = 0.2;
+  auto p = params(10.0, cb);
+  const double d = 6e-6;
+  const auto s = press(p, d);
+  const double residual = d - s.delta_el;
+  // In the bond: the reported stiffness is |dF/d(delta)| (central difference), pi R s0 e/x_c at
+  // the bond's start, zero at its pull-off peak (x_c deep).
+  const double k0 = contact::evaluate(p, s, kin(residual - 1e-9 * kR)).first.stiffness;
+  EXPECT_NEAR(k0, M_PI * kR * cb * s.p0 * M_E / p.bond_length, 1e-6 * k0);
+  for (const double depth : {0.2, 1.0, 2.5}) {
+    const double x = residual - depth * p.bond_length * kR, h = 1e-6 * p.bond_length * kR;
+    const double slope = (contact::evaluate(p, s, kin(x + h)).first.normal -
+                          contact::evaluate(p, s, kin(x - h)).first.normal) /
+                         (2.0 * h);
+    const double k = contact::evaluate(p, s, kin(x)).first.stiffness;
+    EXPECT_NEAR(k, std::abs(slope), 1e-5 * k0) << depth;
+  }
+  // With damping, the bond is damped like the other branches.
+  p.beta = contact::damping_beta(0.5);
+  auto moving = kin(residual - 0.5 * p.bond_length * kR);
+  moving.overlap_rate = -0.01;
+  const double still =
+      contact::evaluate(p, s, kin(residual - 0.5 * p.bond_length * kR)).first.normal;
+  EXPECT_LT(contact::evaluate(p, s, moving).first.normal, still);
+  // The critical step counts the bond at its steepest, for a contact loaded to the overlap.
+  const double hertz_dt = 2.0 * std::sqrt(kM / (2.0 * kE * std::sqrt(kR * 0.1 * kR)));
+  const double s0 = cb * Storakers::loading(p, kR, 0.1 * kR).pressure;
+  const double bond_dt = 2.0 * std::sqrt(kM / (M_PI * kR * s0 * M_E / p.bond_length));
+  EXPECT_NEAR(Storakers::critical_dt(p, kM, kR, 0.1 * kR), std::min(hertz_dt, bond_dt),
+              1e-12 * hertz_dt);
+  EXPECT_LT(bond_dt, hertz_dt); // this strong, short bond is the stiffer
+}
