@@ -67,6 +67,7 @@ Measurements measure(const engine::World& world, const DieWalls& die, double sol
   }
   m.kinetic_energy = world.kinetic_energy();
   m.velocity_capped = world.capped_particles();
+  m.tensile_force = -world.attached_force(die.upper).z;
   // The inertial number I = gamma_dot d sqrt(rho / p) of the bed's compression (gamma_dot the
   // punches' closing speed over the bed height, d the mean diameter, rho the particles' density
   // as the dynamics see it, with mass scaling): I < 1e-3 is quasi-static.

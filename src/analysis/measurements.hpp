@@ -34,6 +34,7 @@ struct Measurements {
   double platen_force = 0.0;       // diametral test: mean force of the compact on its platens [N]
   double inertial_number = 0.0;    // of the compression between the punches [-]
   std::size_t velocity_capped = 0; // particles slowed to the velocity cap in the last step
+  double tensile_force = 0.0;      // tensile test: the pull of the bed on the upper glued layer [N]
 };
 
 double solid_volume(const engine::ParticleStore& p);

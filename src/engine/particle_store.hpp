@@ -19,6 +19,9 @@ struct ParticleStore {
   std::vector<double> inertia; // I = 2/5 m R^2 [kg m^2]
   std::vector<std::uint16_t> material;
   std::vector<std::int64_t> id;
+  // The wall a particle is attached to (it moves with it, without spin), or -1: the layers
+  // glued to the punches in a tensile test.
+  std::vector<std::int32_t> attached;
 
   std::size_t size() const noexcept { return x.size(); }
 
@@ -34,6 +37,7 @@ struct ParticleStore {
     inertia.push_back(0.4 * m * r * r);
     material.push_back(mat);
     id.push_back(pid);
+    attached.push_back(-1);
   }
 };
 

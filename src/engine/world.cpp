@@ -124,6 +124,7 @@ void World::apply_order(const std::vector<std::uint32_t>& order) {
   auto& p = particles;
   permute(p.x), permute(p.v), permute(p.omega), permute(p.force), permute(p.torque);
   permute(p.radius), permute(p.mass), permute(p.inertia), permute(p.material), permute(p.id);
+  permute(p.attached);
   for (auto& wc : wall_contacts_) {
     permute(wc.state), permute(wc.touching), permute(wc.force_on_wall), permute(wc.normal_force);
     permute(wc.stiffness);
@@ -133,6 +134,31 @@ void World::apply_order(const std::vector<std::uint32_t>& order) {
   else
     x_at_build_.clear(); // particles were added since the last build: it is rebuilt anyway
   contacts_.renumber(new_of);
+  find_attached();
+}
+
+void World::find_attached() {
+  attached_slots_.clear();
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    if (particles.attached[i] >= 0) attached_slots_.push_back(i);
+}
+
+void World::attach(const std::vector<std::size_t>& slots, std::size_t w) {
+  for (const std::size_t i : slots) particles.attached[i] = static_cast<std::int32_t>(w);
+  find_attached();
+}
+
+Vec3 World::attached_force(std::size_t w) const {
+  // The particles' total force less what the walls (the die's friction on the layer included)
+  // and gravity put on them: the force of the rest of the bed.
+  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity;
+  Vec3 f;
+  for (const std::size_t i : attached_slots_) {
+    if (particles.attached[i] != static_cast<std::int32_t>(w)) continue;
+    f += particles.force[i] - particles.mass[i] * g;
+    for (const auto& wc : wall_contacts_) f += wc.force_on_wall[i];
+  }
+  return f;
 }
 
 std::vector<std::int64_t> World::remove_particles(const std::vector<std::size_t>& slots) {
@@ -334,6 +360,13 @@ void World::step() {
     p.omega[i] += (half / p.inertia[i]) * p.torque[i];
     p.x[i] += dt * p.v[i];
   }
+  // Attached particles move with their wall instead (this step's velocity of the wall).
+  for (const std::size_t i : attached_slots_) {
+    const Vec3 v_wall = walls[static_cast<std::size_t>(p.attached[i])].velocity();
+    p.x[i] += dt * (v_wall - p.v[i]);
+    p.v[i] = v_wall;
+    p.omega[i] = {};
+  }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
   for (auto& w : walls) w.move_to(time_);
@@ -352,6 +385,10 @@ void World::step() {
       p.v[i] *= cap / std::sqrt(v2);
       ++capped;
     }
+  }
+  for (const std::size_t i : attached_slots_) {
+    p.v[i] = walls[static_cast<std::size_t>(p.attached[i])].velocity();
+    p.omega[i] = {};
   }
   max_speed2_ = vmax2; // before the cap: a runaway is still seen
   capped_ = capped;

@@ -58,6 +58,12 @@ public:
 
   // One velocity-Verlet step (translation and rotation).
   void step();
+  // Attaches particles (slots) to wall w: from now on they move with it, without spin, whatever
+  // the forces on them; attached_force(w) is the force the rest of the bed exerts on them (walls
+  // and gravity left out: what a test measures as the specimen's). A wall holding attached
+  // particles is usually made inactive.
+  void attach(const std::vector<std::size_t>& slots, std::size_t w);
+  Vec3 attached_force(std::size_t w) const;
   // Evaluates all forces for the current positions (and commits the contact history).
   void compute_forces();
   // Forces for the current state without advancing, if they are not already known (after
@@ -110,6 +116,8 @@ private:
   ContactStore contacts_;
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec3> x_at_build_;
+  std::vector<std::size_t> attached_slots_; // slots of the attached particles (none: no cost)
+  void find_attached();
   bool forces_valid_ = false;
   bool rebuild_pending_ = true;
   double time_ = 0.0;

@@ -37,7 +37,7 @@ void World::save(BinaryWriter& out) const {
   out.put_vector(p.x), out.put_vector(p.v), out.put_vector(p.omega);
   out.put_vector(p.force), out.put_vector(p.torque);
   out.put_vector(p.radius), out.put_vector(p.mass), out.put_vector(p.inertia);
-  out.put_vector(p.material), out.put_vector(p.id);
+  out.put_vector(p.material), out.put_vector(p.id), out.put_vector(p.attached);
 
   out.put<std::uint64_t>(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -76,7 +76,8 @@ void World::load(BinaryReader& in) {
   in.get_vector(p.x), in.get_vector(p.v), in.get_vector(p.omega);
   in.get_vector(p.force), in.get_vector(p.torque);
   in.get_vector(p.radius), in.get_vector(p.mass), in.get_vector(p.inertia);
-  in.get_vector(p.material), in.get_vector(p.id);
+  in.get_vector(p.material), in.get_vector(p.id), in.get_vector(p.attached);
+  find_attached();
 
   const auto n_walls = in.get<std::uint64_t>();
   if (n_walls != walls.size())

@@ -24,8 +24,9 @@ constexpr double kPi = 3.14159265358979323846;
 // strongly compacted contact. Hertz stiffness grows with sqrt(overlap).
 constexpr double kReferenceOverlap = 0.1;
 
-const std::vector<std::string> kStageNames = {
-    "fill", "settle", "press", "hold", "release", "eject", "relax", "diametral", "unconfined"};
+const std::vector<std::string> kStageNames = {"fill",       "settle", "press", "hold",
+                                              "release",    "eject",  "relax", "diametral",
+                                              "unconfined", "tensile"};
 const std::vector<std::string> kLawNames = {"hertz_mindlin",  "luding",    "eepa",     "jkr",
                                             "so_equilibrium", "storakers", "tabulated"};
 
@@ -991,6 +992,18 @@ private:
                                   Bounds{0.0, 1.0, true, false})
                            .value_or(u.max_strain);
         st.spec = u;
+      } else if (*name == "tensile") {
+        TensileStage ts;
+        ts.velocity =
+            r.quantity("velocity", Dimension::velocity, Need::required, Bounds::positive())
+                .value_or(0);
+        ts.end_fraction = r.quantity("end_fraction", Dimension::dimensionless, Need::optional,
+                                     Bounds{0.0, 1.0, true, true})
+                              .value_or(ts.end_fraction);
+        ts.max_strain = r.quantity("max_strain", Dimension::dimensionless, Need::optional,
+                                   Bounds{0.0, 1.0, true, false})
+                            .value_or(ts.max_strain);
+        st.spec = ts;
       } else {
         // The other keys of an unknown stage cannot be checked: report the stage name only.
         r.error("stage",
@@ -1062,6 +1075,13 @@ private:
       } else if (n == "relax" || n == "diametral") {
         if (!ejected) refuse("needs an 'eject' before it: it tests the compact outside the die");
         if (n == "diametral") broken = n;
+      } else if (n == "tensile") {
+        if (ejected)
+          refuse("comes after 'eject': the tensile test pulls the compact apart in the die");
+        else if (!loaded)
+          refuse("needs the punches on the compact: a 'press' or 'hold' just before it, without a "
+                 "'release' (the particles touching the punches are glued to them)");
+        broken = n;
       } else if (n == "unconfined") {
         if (ejected)
           refuse("comes after 'eject': it compresses the consolidated column standing on the "
@@ -1699,6 +1719,9 @@ std::string describe(const Model& m) {
                              spec.velocity, spec.upper_velocity, spec.stop_deceleration);
           if constexpr (std::is_same_v<T, RelaxStage>)
             o += fmt::format("duration = {:g}\n", spec.duration);
+          if constexpr (std::is_same_v<T, TensileStage>)
+            o += fmt::format("velocity = {:g}\nend_fraction = {:g}\nmax_strain = {:g}\n",
+                             spec.velocity, spec.end_fraction, spec.max_strain);
           if constexpr (std::is_same_v<T, UnconfinedStage>)
             o += fmt::format("velocity = {:g}\nend_fraction = {:g}\nmax_strain = {:g}\n",
                              spec.velocity, spec.end_fraction, spec.max_strain);

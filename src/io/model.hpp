@@ -135,10 +135,18 @@ struct UnconfinedStage {
   double max_strain = 0.2;   // give up after the punch closed this fraction of the height [-]
 };
 
+// tensile: the axial tensile test in the die (seed 001): the particles touching each punch are
+// glued to it, and the upper punch pulls the compact apart until it fails.
+struct TensileStage {
+  double velocity = 0.0;     // upper punch speed, away from the compact [m/s]
+  double end_fraction = 0.5; // failure: the pull has fallen to this fraction of its peak [-]
+  double max_strain = 0.1;   // give up after the punches opened this fraction of the height [-]
+};
+
 struct Stage {
   std::string name; // "fill", "settle", ...
   std::variant<FillStage, SettleStage, PressStage, HoldStage, ReleaseStage, EjectStage, RelaxStage,
-               DiametralStage, UnconfinedStage>
+               DiametralStage, UnconfinedStage, TensileStage>
       spec;
   int line = 0;
 };

@@ -601,6 +601,91 @@ private:
   std::string ended_by_;
 };
 
+// tensile: the axial tensile test of the compact in the die (seed 001). The particles touching
+// a punch at the start are glued to it (they move with it, without spin) and both punches stop
+// touching anything else; the upper punch then rises at a constant speed. The pull is the force
+// of the bed on the upper glued layer, -F_z (the compact, still compressed at the start, first
+// unloads, then pulls). Failure (FailureDetector): the pull, smoothed over an opening of
+// 0.02 % of the height H, has fallen to end_fraction of its peak, looked for once the punch has
+// opened 1 % of H past the first pull. Tensile strength F_peak / (pi R^2).
+class Tensile final : public Stage {
+public:
+  explicit Tensile(const io::TensileStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    height_ = upper(c).point.z - lower(c).point.z;
+    for (const std::size_t w : {c.die.upper, c.die.lower}) {
+      std::vector<std::size_t> glued;
+      const auto& p = c.world.particles;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (engine::wall_gap(c.world.walls[w], p.x[i], p.radius[i]).touching) glued.push_back(i);
+      if (glued.empty())
+        throw RunError(fmt::format("tensile: no particle touches the {} at t = {:.6g} s: nothing "
+                                   "to glue to it",
+                                   c.world.walls[w].name, c.world.time()));
+      c.world.attach(glued, w);
+      c.world.walls[w].active = false;
+      glued_[w == c.die.upper ? 0 : 1] = glued.size();
+    }
+    hold_wall_here(lower(c), c.world.time());
+    upper(c).set_motion(moving_at(spec_.velocity), c.world.time());
+    start_z_ = upper(c).point.z;
+    detector_ = FailureDetector(2e-4 * height_, 0.01 * height_, spec_.end_fraction);
+  }
+  bool done(StageContext& c) override {
+    const double pull = -c.world.attached_force(c.die.upper).z;
+    const double opened = upper(c).point.z - start_z_;
+    const bool failed = detector_.update(pull, opened, pull > 0.0, opened - opened_);
+    opened_ = opened;
+    if (failed)
+      return finish(c, fmt::format("failure: pull fell to {:g} of its peak", spec_.end_fraction));
+    if (opened >= spec_.max_strain * height_) {
+      c.warnings.push_back(fmt::format(
+          "tensile test: the punches opened {:g} of the height without a failure (the pull did "
+          "not fall to {:g} of its peak); the strength reported is the highest pull",
+          spec_.max_strain, spec_.end_fraction));
+      return finish(c, "max_strain");
+    }
+    return false;
+  }
+  double progress(const StageContext&) const override {
+    return opened_ / (spec_.max_strain * height_);
+  }
+  std::string ended_by() const override { return ended_by_; }
+  std::vector<StageResult> results(const StageContext& c) const override {
+    return {{"peak_tensile_force_N", detector_.peak()},
+            {"tensile_strength_Pa", detector_.peak() / c.die.punch_area()},
+            {"compact_height_m", height_},
+            {"strain_at_peak", detector_.closure_to_peak() / height_},
+            {"glued_to_upper_punch", static_cast<double>(glued_[0])},
+            {"glued_to_lower_punch", static_cast<double>(glued_[1])}};
+  }
+  void save(BinaryWriter& out) const override {
+    out.put(height_), out.put(start_z_), out.put(opened_);
+    out.put<std::uint64_t>(glued_[0]), out.put<std::uint64_t>(glued_[1]);
+    detector_.save(out);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    in.get(height_), in.get(start_z_), in.get(opened_);
+    glued_[0] = in.get<std::uint64_t>(), glued_[1] = in.get<std::uint64_t>();
+    detector_ = FailureDetector(2e-4 * height_, 0.01 * height_, spec_.end_fraction);
+    detector_.load(in);
+    ended_by_ = in.get_string();
+  }
+
+private:
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    hold_wall_here(upper(c), c.world.time());
+    return true;
+  }
+  io::TensileStage spec_;
+  double height_ = 0.0, start_z_ = 0.0, opened_ = 0.0;
+  std::size_t glued_[2] = {0, 0};
+  FailureDetector detector_;
+  std::string ended_by_;
+};
+
 } // namespace
 
 std::unique_ptr<Stage> make_stage(const io::Stage& spec) {
@@ -617,6 +702,7 @@ std::unique_ptr<Stage> make_stage(const io::Stage& spec) {
         if constexpr (std::is_same_v<T, io::DiametralStage>) return std::make_unique<Diametral>(s);
         if constexpr (std::is_same_v<T, io::UnconfinedStage>)
           return std::make_unique<Unconfined>(s);
+        if constexpr (std::is_same_v<T, io::TensileStage>) return std::make_unique<Tensile>(s);
       },
       spec.spec);
 }

@@ -186,3 +186,40 @@ TEST(Ejection, CompactLeavesTheDieWholeAndFailsInADiametralTest) {
                           "\"radial_elastic_recovery\"", "\"particles_in_die\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
 }
+
+TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
+  // Pressed to 0.3 MPa and pulled apart in the die by the glued punch layers (seed 001's test):
+  // the adhesive (JKR) compact pulls; the same powder without adhesion (Hertz-Mindlin) holds a
+  // fraction of it (the die wall's friction on the glued layers is not part of the pull).
+  auto tensile = [](const std::string& law) {
+    std::string text = data("small_compact.toml");
+    const auto from = text.find("[[process]]\nstage = \"release\"");
+    text.replace(from, text.find("[output]") - from,
+                 "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n\n");
+    if (law == "hertz_mindlin")
+      text = replaced(text, "normal = \"jkr\"\njkr = { surface_energy = \"0.5 J/m2\" }",
+                      "normal = \"hertz_mindlin\"");
+    const io::Model model = io::parse_case(text, "tensile.toml", "");
+    process::RunOptions options;
+    options.out_dir = testing::TempDir() + "/tensile_" + law;
+    options.force = true;
+    options.progress = false;
+    const process::RunSummary s = process::run_case(model, options);
+    const auto& r = s.stages.back().results;
+    auto get = [&](const std::string& name) {
+      for (const auto& x : r)
+        if (x.name == name) return x.value;
+      ADD_FAILURE() << name;
+      return 0.0;
+    };
+    EXPECT_GT(get("glued_to_upper_punch"), 5.0);
+    EXPECT_GT(get("glued_to_lower_punch"), 5.0);
+    EXPECT_NEAR(get("tensile_strength_Pa"), get("peak_tensile_force_N") / (M_PI * 3.5e-3 * 3.5e-3),
+                1e-9 * get("tensile_strength_Pa"));
+    std::printf("%s: tensile strength %.4g Pa\n", law.c_str(), get("tensile_strength_Pa"));
+    return get("tensile_strength_Pa");
+  };
+  const double adhesive = tensile("jkr"), frictional = tensile("hertz_mindlin");
+  EXPECT_GT(adhesive, 20.0); // the diametral test of the same compact gives ~60-120 Pa
+  EXPECT_LT(frictional, 0.1 * adhesive);
+}

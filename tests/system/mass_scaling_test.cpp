@@ -88,3 +88,29 @@ TEST(MassScaling, InertialNumberOfAPressIsSmallAndPositive) {
   EXPECT_NEAR(m.inertial_number, expected, 0.05 * expected);
   EXPECT_LT(m.inertial_number, 1e-2);
 }
+
+TEST(AttachedParticles, MoveWithTheirWallAndReportTheBedsForce) {
+  // Two touching spheres on the axis; the upper one glued to the upper punch, which rises.
+  const io::Model model = small_die("gravity = [0.0, 0.0, 0.0]");
+  analysis::DieWalls die;
+  engine::World world = process::build_world(model, die);
+  const double rho = model.materials[model.powder.material].elastic.density, r = 0.5e-3;
+  world.add_particle(1, {0.0, 0.0, r}, r, rho, model.powder.material);
+  world.add_particle(2, {0.0, 0.0, 3.0 * r - 1e-6}, r, rho, model.powder.material); // 1 um overlap
+  engine::Wall& punch = world.walls[die.upper];
+  punch.point.z = 4.0 * r;
+  punch.active = false;
+  engine::WallMotion up;
+  up.kind = engine::WallMotion::Kind::velocity;
+  up.velocity = 0.01;
+  punch.set_motion(up, 0.0);
+  world.attach({1}, die.upper);
+  world.ensure_forces();
+  // The overlap pushes the glued sphere up: the bed's force on it is +z, the Hertz force.
+  EXPECT_GT(world.attached_force(die.upper).z, 0.0);
+  const double z0 = world.particles.x[1].z;
+  for (int k = 0; k < 100; ++k) world.step();
+  EXPECT_NEAR(world.particles.x[1].z - z0, 0.01 * 100 * world.dt(), 1e-12);
+  EXPECT_EQ(world.particles.v[1], (Vec3{0.0, 0.0, 0.01}));
+  EXPECT_EQ(world.particles.omega[1], Vec3{});
+}
