@@ -18,7 +18,7 @@ target_include_directories(tamp_system_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_options(tamp_system_tests PRIVATE ${TAMP_WARNINGS})
 target_compile_definitions(tamp_system_tests PRIVATE TAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                      TAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Suites named *Slow repeat whole runs (one physical effect over several settings): Release only,
+# Suites named *Slow repeat whole runs (one effect over several settings or thread counts): Release only,
 # as the sanitizer build covers the same code in the other system tests.
 gtest_discover_tests(tamp_system_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow.*"
                      PROPERTIES LABELS system)

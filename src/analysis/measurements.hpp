@@ -35,6 +35,9 @@ struct Measurements {
   double inertial_number = 0.0;    // of the compression between the punches [-]
   std::size_t velocity_capped = 0; // particles slowed to the velocity cap in the last step
   double tensile_force = 0.0;      // tensile test: the pull of the bed on the upper glued layer [N]
+  // Kinetic energy over the work the punches have done on the bed so far (set by the runner): a
+  // quasi-static compaction keeps it small.
+  double kinetic_to_punch_work = 0.0;
 };
 
 double solid_volume(const engine::ParticleStore& p);

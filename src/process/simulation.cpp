@@ -232,6 +232,7 @@ private:
     const double released_height = in.get<double>();
     if (released) summary_.released_bed_height = released_height;
     in.get(ctx_.loaded_compact_radius);
+    in.get(punch_work_);
     ctx_.min_bed_height = min_gap_;
     const auto n_stages = in.get<std::uint64_t>();
     summary_.stages.clear();
@@ -285,6 +286,7 @@ private:
     out.put(summary_.released_bed_height.has_value());
     out.put(summary_.released_bed_height.value_or(0.0));
     out.put(ctx_.loaded_compact_radius);
+    out.put(punch_work_);
     out.put<std::uint64_t>(summary_.stages.size());
     for (const auto& r : summary_.stages) {
       out.put_string(r.name);
@@ -334,6 +336,7 @@ private:
 
   void row() {
     last_ = analysis::measure(world_, die_, solid_);
+    last_.kinetic_to_punch_work = punch_work_ > 0.0 ? last_.kinetic_energy / punch_work_ : 0.0;
     series_->write(last_, model_.stages[stage_index_].name);
     summary_.max_relative_density = std::max(summary_.max_relative_density, last_.relative_density);
     check_containment();
@@ -386,6 +389,9 @@ private:
       while (!stage_->done(ctx_)) {
         world_.step();
         world_.check_stability(sim.max_overlap, sim.max_speed);
+        // The work of the punches on the bed (force of the bed on each punch against its motion;
+        // a punch moving away from a compressed bed takes energy back).
+        punch_work_ -= world_.dt() * (upper.force.z * upper.speed + lower.force.z * lower.speed);
         const double pressure = upper.force.z / die_.punch_area();
         if (pressure > summary_.peak_pressure) {
           summary_.peak_pressure = pressure, summary_.peak_force = upper.force.z;
@@ -485,6 +491,7 @@ private:
   std::int64_t stage_steps_before_ = 0;
   double next_row_ = 0.0, next_snapshot_ = 0.0, solid_ = 0.0;
   double min_gap_ = std::numeric_limits<double>::infinity();
+  double punch_work_ = 0.0; // work done on the bed by the punches so far [J]
   int snapshot_index_ = 0;
   analysis::Measurements last_;
   double wall_clock_before_ = 0.0, last_checkpoint_time_ = 0.0;

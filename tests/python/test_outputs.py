@@ -47,6 +47,15 @@ for col in ("time_s", "stage", "upper_punch_z_m", "upper_punch_force_N", "lower_
             "kinetic_energy_J", "particle_contacts", "coordination_number"):
     check(col in rows[0], f"timeseries.csv lacks {col}")
 check({r["stage"] for r in rows} == {"fill", "settle", "press", "hold", "release"}, "stages in series")
+# The quasi-static indicators of the press: a small inertial number and kinetic energy against
+# the punches' work (the first press rows, before the punch meets the bed, have no work yet).
+# (The stage's last row has the punch stopped: I = 0 there.)
+press = [r for r in rows if r["stage"] == "press" and float(r["upper_punch_force_N"]) > 1.0][:-1]
+check(len(press) > 3, "press rows with load")
+inertial = [float(r["inertial_number"]) for r in press]
+ratio = [float(r["kinetic_to_punch_work"]) for r in press]
+check(all(0.0 < i < 1e-2 for i in inertial), f"inertial number of the press: {min(inertial)}..{max(inertial)}")
+check(all(0.0 < q < 0.05 for q in ratio), f"kinetic energy / punch work: {min(ratio)}..{max(ratio)}")
 
 pvd = ET.parse(out / "particles.pvd").getroot()
 datasets = pvd.findall("./Collection/DataSet")

@@ -154,7 +154,7 @@ TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
   EXPECT_NEAR(on_walls + fz, -weight, 1e-9 * punch.force.z);
 }
 
-TEST(DieCompactionEngine, OneAndTwoThreadsGiveIdenticalOutput) {
+TEST(DieCompactionEngineSlow, OneAndTwoThreadsGiveIdenticalOutput) {
   const io::Model model = io::load_case(kCase);
   std::string series[2];
   for (int t = 1; t <= 2; ++t) {

@@ -63,7 +63,7 @@ TEST(MassScaling, VelocityCapBoundsEverySpeed) {
   EXPECT_GT(capped_steps, 0u); // the fall reached the cap (free fall would pass 0.05 m/s in 5 ms)
 }
 
-TEST(MassScaling, InertialNumberOfAPressIsSmallAndPositive) {
+TEST(MassScalingSlow, InertialNumberOfAPressIsSmallAndPositive) {
   const io::Model model = small_die("");
   analysis::DieWalls die;
   engine::World world = test::filled_world(model, die);

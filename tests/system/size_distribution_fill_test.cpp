@@ -30,7 +30,7 @@ TEST(SizeDistributionFill, ClassesMassesAndNoOverlaps) {
   const auto& p = world.particles;
   ASSERT_EQ(static_cast<std::int64_t>(p.size()), io::particle_count(model));
 
-  // Each class's count is in the world, and its mass is within one particle of 10 % of 0.5 g.
+  // Each class's count is in the world, and its mass is within one particle of 10 % of 0.25 g.
   std::map<double, std::int64_t> by_diameter;
   for (std::size_t i = 0; i < p.size(); ++i) ++by_diameter[2.0 * p.radius[i]];
   for (const auto& c : model.powder.classes) {
@@ -39,7 +39,7 @@ TEST(SizeDistributionFill, ClassesMassesAndNoOverlaps) {
       if (std::abs(d - c.diameter) < 1e-12) n = count;
     EXPECT_EQ(n, c.count) << c.diameter;
     const double m = rho * M_PI / 6.0 * std::pow(c.diameter, 3);
-    EXPECT_LE(std::abs(static_cast<double>(n) * m - 0.1 * 0.5e-3), m) << c.diameter;
+    EXPECT_LE(std::abs(static_cast<double>(n) * m - 0.1 * 0.25e-3), m) << c.diameter;
   }
 
   // No overlaps between spheres, none outside the die.
@@ -69,7 +69,7 @@ TEST(SizeDistributionFill, MixtureByMassFraction) {
   const auto& p = world.particles;
   ASSERT_EQ(static_cast<std::int64_t>(p.size()), io::particle_count(model));
 
-  // Each material's mass is its share of the 1 g within one particle of its largest class; every
+  // Each material's mass is its share of the 0.6 g within one particle of its largest class; every
   // particle has its class's material and density.
   std::map<std::uint16_t, double> mass_of;
   std::map<std::uint16_t, double> largest;
@@ -82,8 +82,8 @@ TEST(SizeDistributionFill, MixtureByMassFraction) {
   const std::uint16_t excipient = model.powder.classes.front().material;
   const std::uint16_t drug = model.powder.classes.back().material;
   ASSERT_NE(excipient, drug);
-  EXPECT_LE(std::abs(mass_of[excipient] - 0.7e-3), largest[excipient]);
-  EXPECT_LE(std::abs(mass_of[drug] - 0.3e-3), 3.0 * largest[drug]); // three classes
+  EXPECT_LE(std::abs(mass_of[excipient] - 0.42e-3), largest[excipient]);
+  EXPECT_LE(std::abs(mass_of[drug] - 0.18e-3), 3.0 * largest[drug]); // three classes
   for (const auto& c : model.powder.classes) {
     std::int64_t n = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
