@@ -30,7 +30,7 @@ TEST(SizeDistributionFill, ClassesMassesAndNoOverlaps) {
   const auto& p = world.particles;
   ASSERT_EQ(static_cast<std::int64_t>(p.size()), io::particle_count(model));
 
-  // Each class's count is in the world, and its mass is within one particle of 10 % of 0.25 g.
+  // Each class's count is in the world, and its mass is within one particle of 10 % of 0.5 g.
   std::map<double, std::int64_t> by_diameter;
   for (std::size_t i = 0; i < p.size(); ++i) ++by_diameter[2.0 * p.radius[i]];
   for (const auto& c : model.powder.classes) {
@@ -39,7 +39,7 @@ TEST(SizeDistributionFill, ClassesMassesAndNoOverlaps) {
       if (std::abs(d - c.diameter) < 1e-12) n = count;
     EXPECT_EQ(n, c.count) << c.diameter;
     const double m = rho * M_PI / 6.0 * std::pow(c.diameter, 3);
-    EXPECT_LE(std::abs(static_cast<double>(n) * m - 0.1 * 0.25e-3), m) << c.diameter;
+    EXPECT_LE(std::abs(static_cast<double>(n) * m - 0.1 * 0.5e-3), m) << c.diameter;
   }
 
   // No overlaps between spheres, none outside the die.
