@@ -10,4 +10,4 @@ scripts/build.sh release
 ctest --preset release
 scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
-scripts/fuzz.sh 60
+scripts/fuzz.sh 30

@@ -103,7 +103,7 @@ TEST(DieWallFrictionSlow, LowerPunchCarriesLessAsWallFrictionGrows) {
 
 // One run of the whole workflow (fill, settle, press, hold, release, eject, relax, diametral)
 // through the runner, checked in its outputs.
-TEST(Ejection, CompactLeavesTheDieWholeAndFailsInADiametralTest) {
+TEST(EjectionSlow, CompactLeavesTheDieWholeAndFailsInADiametralTest) {
   const io::Model model = io::parse_case(data("small_compact.toml"), "small_compact.toml", "");
   ASSERT_EQ(model.stages[5].name, "eject");
   process::RunOptions options;

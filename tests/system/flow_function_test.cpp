@@ -28,9 +28,9 @@ double result(const process::SweepPoint& p, const std::string& suffix) {
 
 } // namespace
 
-TEST(FlowFunction, SweepRunsEachPointAndWritesTheFlowFunction) {
+TEST(FlowFunctionSlow, SweepRunsEachPointAndWritesTheFlowFunction) {
   const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
-  // 150 particles: the mechanics of the sweep, cheap enough for the sanitizer build.
+  // 150 particles: the mechanics of the sweep, in seconds.
   std::string text = test::read_text(file);
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"count = 400", "count = 150"},
                                  {"radius = \"3.5 mm\"", "radius = \"2.6 mm\""}}) {
