@@ -9,9 +9,8 @@
 namespace tamp::analysis {
 
 double solid_volume(const engine::ParticleStore& p) {
-  return engine::deterministic_sum<double>(p.size(), [&](std::size_t i) {
-    return (4.0 / 3.0) * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
-  });
+  // Each sphere's volume, or a clump member's share of its clump's (overlaps counted once).
+  return engine::deterministic_sum<double>(p.size(), [&](std::size_t i) { return p.volume[i]; });
 }
 
 double bed_top(const engine::ParticleStore& p) {
@@ -41,8 +40,25 @@ double potential_energy(const engine::World& w, double z_ref) {
   const auto& p = w.particles;
   const Vec3 g = (1.0 / w.settings().mass_scale) * w.settings().gravity; // on the real mass
   return engine::deterministic_sum<double>(p.size(), [&](std::size_t i) {
-    return -p.mass[i] * dot(g, p.x[i] - Vec3{0.0, 0.0, z_ref});
+    // A clump member carries its share of the clump's mass (p.mass is the clump's).
+    return -p.mass[i] * p.share[i] * dot(g, p.x[i] - Vec3{0.0, 0.0, z_ref});
   });
+}
+
+double lateral_pressure(const engine::World& world, double volume) {
+  // Love-Weber: sigma_ab = (1/V) sum over contacts of f_a l_b, f the force on j and l the branch
+  // vector from i to j (its nearest image): a repulsive contact pushes j along l, so compression
+  // comes out positive, as a pressure.
+  const auto& c = world.contacts();
+  const auto& p = world.particles;
+  double xx = 0.0, yy = 0.0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (!c.touching[k]) continue;
+    const Vec3 l = world.settings().periodic.image(p.x[c.pairs[k].j] - p.x[c.pairs[k].i]);
+    xx += c.force_on_j[k].x * l.x;
+    yy += c.force_on_j[k].y * l.y;
+  }
+  return volume > 0 ? 0.5 * (xx + yy) / volume : 0.0;
 }
 
 Measurements measure(const engine::World& world, const DieWalls& die, double solid) {
@@ -61,7 +77,9 @@ Measurements measure(const engine::World& world, const DieWalls& die, double sol
   if (n > 0) {
     m.bed_height = std::max(0.0, bed_top(world.particles) - m.lower_z);
     if (m.bed_height > 0) m.relative_density = solid / (area * m.bed_height);
-    if (m.bed_height > 0)
+    if (m.bed_height > 0 && die.box_area > 0.0)
+      m.wall_pressure = lateral_pressure(world, area * m.bed_height);
+    else if (m.bed_height > 0)
       m.wall_pressure = walls[die.die].normal_force_sum /
                         (2.0 * 3.14159265358979323846 * die.radius * m.bed_height);
   }

@@ -12,10 +12,17 @@ struct DieWalls {
   static constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t lower = 0, die = 0, upper = 0;
   std::size_t platens[2] = {none, none}; // of a diametral (Brazilian) test, if the case has one
-  double radius = 0.0;                   // [m]
+  double radius = 0.0;                   // [m] (0: a periodic box)
   double top = 0.0;                      // height of the die's rim [m]
-  double punch_area() const noexcept { return 3.14159265358979323846 * radius * radius; }
+  double box_area = 0.0;                 // a periodic box's cross-section [m^2] (0: the die)
+  double punch_area() const noexcept {
+    return box_area > 0.0 ? box_area : 3.14159265358979323846 * radius * radius;
+  }
 };
+
+// The mean lateral (x and y) compressive stress of the bed from its particle contacts (the
+// Love-Weber stress over `volume`): a periodic box's counterpart of the die-wall pressure [Pa].
+double lateral_pressure(const engine::World& world, double volume);
 
 struct Measurements {
   double time = 0.0;
@@ -23,7 +30,8 @@ struct Measurements {
   double upper_force = 0.0,
          lower_force = 0.0; // compressive force on each punch [N], >= 0 when pressed
   double upper_pressure = 0.0, lower_pressure = 0.0, mean_pressure = 0.0; // [Pa]
-  double wall_pressure = 0.0;      // mean radial pressure on the die wall over the bed height [Pa]
+  double wall_pressure = 0.0;      // mean radial pressure on the die wall over the bed height, or
+                                   // a periodic box's lateral_pressure [Pa]
   double bed_height = 0.0;         // top of the highest particle above the lower punch [m]
   double relative_density = 0.0;   // solid volume / (die area x bed height) [-]
   double kinetic_energy = 0.0;     // translational + rotational [J]

@@ -54,7 +54,10 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   hm.friction = 0.5;
   hm.coulomb_limit =
       o.coulomb_limit == "total" ? contact::CoulombLimit::total : contact::CoulombLimit::spring;
-  engine::EngineSettings settings{2.5e-6, {0.0, 0.0, -9.81}, 1.0e-4};
+  engine::EngineSettings settings;
+  settings.dt = 2.5e-6;
+  settings.gravity = {0.0, 0.0, -9.81};
+  settings.skin = 1.0e-4;
   contact::Law law = hm;
   if (o.law == "luding") {
     // Linear hysteresis of comparable stiffness (the Hertz S_n at 1 % overlap is ~3.9 kN/m).

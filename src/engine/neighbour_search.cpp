@@ -9,24 +9,25 @@ namespace tamp::engine {
 
 namespace {
 
-bool near(const Vec3& a, const Vec3& b, double reach) {
-  return norm2(b - a) < reach * reach;
+bool near(const Vec3& a, const Vec3& b, double reach, const PeriodicXY& periodic) {
+  return norm2(periodic.image(b - a)) < reach * reach;
 }
 
 } // namespace
 
 std::vector<PairIndex> find_pairs_brute_force(const std::vector<Vec3>& x,
-                                              const std::vector<double>& r, double skin) {
+                                              const std::vector<double>& r, double skin,
+                                              const PeriodicXY& periodic) {
   std::vector<PairIndex> out;
   const auto n = static_cast<std::uint32_t>(x.size());
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j)
-      if (near(x[i], x[j], r[i] + r[j] + skin)) out.push_back({i, j});
+      if (near(x[i], x[j], r[i] + r[j] + skin, periodic)) out.push_back({i, j});
   return out;
 }
 
 std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::vector<double>& r,
-                                        double skin) {
+                                        double skin, const PeriodicXY& periodic) {
   const std::size_t n = x.size();
   if (n < 2) return {};
   Vec3 lo = x[0], hi = x[0];
@@ -36,15 +37,21 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
     hi = {std::max(hi.x, x[i].x), std::max(hi.y, x[i].y), std::max(hi.z, x[i].z)};
     r_max = std::max(r_max, r[i]);
   }
+  const bool wrap = periodic.on();
+  if (wrap) lo.x = periodic.x0, lo.y = periodic.y0;
+  // Cells per axis for an edge of at least `c`; a periodic axis divides its period evenly.
+  auto cells = [&](double span, double c, double period) {
+    if (period > 0) return std::max(1L, static_cast<long>(period / c));
+    return static_cast<long>(span / c) + 1;
+  };
   double cell = 2.0 * r_max + skin;
-  // A stray particle far away must not make the grid explode: grow the cells until the grid has
-  // at most ~4 cells per particle.
   auto dims = [&](double c) {
-    return std::array<long, 3>{static_cast<long>((hi.x - lo.x) / c) + 1,
-                               static_cast<long>((hi.y - lo.y) / c) + 1,
-                               static_cast<long>((hi.z - lo.z) / c) + 1};
+    return std::array<long, 3>{cells(hi.x - lo.x, c, periodic.lx),
+                               cells(hi.y - lo.y, c, periodic.ly), cells(hi.z - lo.z, c, 0.0)};
   };
   auto d = dims(cell);
+  // A stray particle far away must not make the grid explode: grow the cells until the grid has
+  // at most ~4 cells per particle.
   const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
   while (static_cast<double>(d[0]) * static_cast<double>(d[1]) * static_cast<double>(d[2]) >
          max_cells) {
@@ -52,12 +59,14 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
     d = dims(cell);
   }
   const long nx = d[0], ny = d[1], nz = d[2];
+  const double ex = wrap ? periodic.lx / static_cast<double>(nx) : cell;
+  const double ey = wrap ? periodic.ly / static_cast<double>(ny) : cell;
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
   std::vector<long> cx(n), cy(n), cz(n);
   std::vector<std::uint32_t> cell_start(ncell + 1, 0), members(n);
   for (std::size_t i = 0; i < n; ++i) {
-    cx[i] = std::min(nx - 1, static_cast<long>((x[i].x - lo.x) / cell));
-    cy[i] = std::min(ny - 1, static_cast<long>((x[i].y - lo.y) / cell));
+    cx[i] = std::clamp(static_cast<long>((x[i].x - lo.x) / ex), 0L, nx - 1);
+    cy[i] = std::clamp(static_cast<long>((x[i].y - lo.y) / ey), 0L, ny - 1);
     cz[i] = std::min(nz - 1, static_cast<long>((x[i].z - lo.z) / cell));
     ++cell_start[static_cast<std::size_t>((cz[i] * ny + cy[i]) * nx + cx[i]) + 1];
   }
@@ -68,6 +77,13 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
       members[fill[static_cast<std::size_t>((cz[i] * ny + cy[i]) * nx + cx[i])]++] =
           static_cast<std::uint32_t>(i);
   }
+  // The neighbouring cell index along an axis of `count` cells, or -1 off a closed axis; with
+  // fewer than three cells a periodic axis meets the same cell twice (the pairs are deduplicated).
+  auto neighbour = [wrap](long c, long step, long count, bool periodic_axis) {
+    const long k = c + step;
+    if (periodic_axis && wrap) return ((k % count) + count) % count;
+    return k < 0 || k >= count ? -1L : k;
+  };
 
   // Each thread takes one contiguous range of i (schedule(static)), so concatenating the
   // per-thread lists in thread order keeps the (i, j) order.
@@ -81,23 +97,24 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
     for (std::size_t i = 0; i < n; ++i) {
       js.clear();
       for (long dz = -1; dz <= 1; ++dz) {
-        const long z = cz[i] + dz;
-        if (z < 0 || z >= nz) continue;
+        const long z = neighbour(cz[i], dz, nz, false);
+        if (z < 0) continue;
         for (long dy = -1; dy <= 1; ++dy) {
-          const long y = cy[i] + dy;
-          if (y < 0 || y >= ny) continue;
+          const long y = neighbour(cy[i], dy, ny, true);
+          if (y < 0) continue;
           for (long dx = -1; dx <= 1; ++dx) {
-            const long xx = cx[i] + dx;
-            if (xx < 0 || xx >= nx) continue;
+            const long xx = neighbour(cx[i], dx, nx, true);
+            if (xx < 0) continue;
             const auto c = static_cast<std::size_t>((z * ny + y) * nx + xx);
             for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
               const std::uint32_t j = members[k];
-              if (j > i && near(x[i], x[j], r[i] + r[j] + skin)) js.push_back(j);
+              if (j > i && near(x[i], x[j], r[i] + r[j] + skin, periodic)) js.push_back(j);
             }
           }
         }
       }
       std::sort(js.begin(), js.end());
+      if (wrap) js.erase(std::unique(js.begin(), js.end()), js.end());
       for (const std::uint32_t j : js) mine.push_back({static_cast<std::uint32_t>(i), j});
     }
   }

@@ -22,6 +22,14 @@ struct ParticleStore {
   // The wall a particle is attached to (it moves with it, without spin), or -1: the layers
   // glued to the punches in a tensile test.
   std::vector<std::int32_t> attached;
+  // A clump's members: its body (index into the world's RigidBodies, or -1 for a free sphere)
+  // and which member it is. A member's `mass` is its body's (the contact laws' effective mass
+  // is the body's, as in the multi-sphere method); `share` is the part of it the member stands
+  // for in the bed's sums (1 for a free sphere), and `volume` its share of the solid volume.
+  std::vector<std::int32_t> body;
+  std::vector<std::uint32_t> member;
+  std::vector<double> share;
+  std::vector<double> volume; // [m^3]
 
   std::size_t size() const noexcept { return x.size(); }
 
@@ -38,6 +46,10 @@ struct ParticleStore {
     material.push_back(mat);
     id.push_back(pid);
     attached.push_back(-1);
+    body.push_back(-1);
+    member.push_back(0);
+    share.push_back(1.0);
+    volume.push_back((4.0 / 3.0) * 3.14159265358979323846 * r * r * r);
   }
 };
 

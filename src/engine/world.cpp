@@ -51,6 +51,103 @@ void World::add_particle(std::int64_t id, const Vec3& x, double radius, double d
   forces_valid_ = false;
 }
 
+void World::add_clump(std::int64_t id, const Vec3& x, const Quaternion& q,
+                      const powder::ClumpSpec& clump, double density, std::uint16_t material) {
+  const double rho = density * settings_.mass_scale;
+  const double mass = rho * clump.volume;
+  const Vec3 inertia = rho * clump.inertia_per_density;
+  const auto b = static_cast<std::int32_t>(bodies_.size());
+  bodies_.id.push_back(id);
+  bodies_.x.push_back(x);
+  bodies_.v.push_back({});
+  bodies_.q.push_back(q);
+  bodies_.angular_momentum.push_back({});
+  bodies_.mass.push_back(mass);
+  bodies_.inertia.push_back(inertia);
+  bodies_.force.push_back({});
+  bodies_.torque.push_back({});
+  for (std::size_t k = 0; k < clump.offsets.size(); ++k) {
+    add_particle(id, x + rotate(q, clump.offsets[k]), clump.radii[k], density, material);
+    auto& p = particles;
+    const std::size_t i = p.size() - 1;
+    p.mass[i] = mass; // the contact laws damp with the body's mass
+    p.inertia[i] = (inertia.x + inertia.y + inertia.z) / 3.0;
+    p.body[i] = b;
+    p.member[i] = static_cast<std::uint32_t>(k);
+    p.share[i] = clump.shares[k];
+    p.volume[i] = clump.shares[k] * clump.volume;
+    bodies_.offset.push_back(clump.offsets[k]);
+    bodies_.slot.push_back(static_cast<std::uint32_t>(i));
+  }
+  bodies_.first.push_back(static_cast<std::uint32_t>(bodies_.offset.size()));
+}
+
+void World::gather_body_forces() {
+  auto& p = particles;
+  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    // Each member's force less the gravity gather_forces gave it (on the body's mass), then the
+    // body's weight at its centre of mass.
+    Vec3 f = bodies_.mass[b] * g, t;
+    for (std::uint32_t k = bodies_.first[b]; k < bodies_.first[b + 1]; ++k) {
+      const std::uint32_t i = bodies_.slot[k];
+      const Vec3 own = p.force[i] - p.mass[i] * g;
+      f += own;
+      t += cross(p.x[i] - bodies_.x[b], own) + p.torque[i];
+    }
+    bodies_.force[b] = f;
+    bodies_.torque[b] = t;
+  }
+}
+
+void World::place_members(bool positions) {
+  auto& p = particles;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const Vec3 w = bodies_.omega(b);
+    for (std::uint32_t k = bodies_.first[b]; k < bodies_.first[b + 1]; ++k) {
+      const std::uint32_t i = bodies_.slot[k];
+      const Vec3 arm = rotate(bodies_.q[b], bodies_.offset[k]);
+      if (positions) p.x[i] = bodies_.x[b] + arm;
+      p.v[i] = bodies_.v[b] + cross(w, arm);
+      p.omega[i] = w;
+    }
+  }
+}
+
+void World::reindex_bodies() {
+  if (bodies_.size() == 0) return;
+  auto& p = particles;
+  std::vector<std::int32_t> kept(bodies_.size(), -1);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] >= 0) kept[static_cast<std::size_t>(p.body[i])] = 0;
+  RigidBodies out;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (kept[b] < 0) continue;
+    kept[b] = static_cast<std::int32_t>(out.size());
+    out.id.push_back(bodies_.id[b]);
+    out.x.push_back(bodies_.x[b]);
+    out.v.push_back(bodies_.v[b]);
+    out.q.push_back(bodies_.q[b]);
+    out.angular_momentum.push_back(bodies_.angular_momentum[b]);
+    out.mass.push_back(bodies_.mass[b]);
+    out.inertia.push_back(bodies_.inertia[b]);
+    out.force.push_back(bodies_.force[b]);
+    out.torque.push_back(bodies_.torque[b]);
+    for (std::uint32_t k = bodies_.first[b]; k < bodies_.first[b + 1]; ++k) {
+      out.offset.push_back(bodies_.offset[k]);
+      out.slot.push_back(0);
+    }
+    out.first.push_back(static_cast<std::uint32_t>(out.offset.size()));
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.body[i] < 0) continue;
+    const auto b = static_cast<std::size_t>(kept[static_cast<std::size_t>(p.body[i])]);
+    p.body[i] = static_cast<std::int32_t>(b);
+    out.slot[out.first[b] + p.member[i]] = static_cast<std::uint32_t>(i);
+  }
+  bodies_ = std::move(out);
+}
+
 std::size_t World::wall_index(const std::string& name) const {
   for (std::size_t w = 0; w < walls.size(); ++w)
     if (walls[w].name == name) return w;
@@ -79,8 +176,17 @@ void World::rebuild_neighbours() {
           "beyond the law's validity",
           particles.id[i], time_, steps_));
   }
+  // Particles that crossed a periodic side re-enter at the other: only between rebuilds does the
+  // pair loop see them outside the box, where the nearest image still gives their distance.
+  if (settings_.periodic.on())
+    for (auto& x : particles.x) x = settings_.periodic.wrapped(x);
   if (rebuilds_ % kReorderEvery == 0) reorder_particles();
-  contacts_.rebuild(find_pairs_cells(particles.x, particles.radius, settings_.skin), n);
+  auto pairs = find_pairs_cells(particles.x, particles.radius, settings_.skin, settings_.periodic);
+  if (bodies_.size() > 0) // the members of a clump never touch each other
+    std::erase_if(pairs, [&](const PairIndex& q) {
+      return particles.body[q.i] >= 0 && particles.body[q.i] == particles.body[q.j];
+    });
+  contacts_.rebuild(std::move(pairs), n);
   x_at_build_ = particles.x;
   rebuild_pending_ = false;
   ++rebuilds_;
@@ -124,7 +230,7 @@ void World::apply_order(const std::vector<std::uint32_t>& order) {
   auto& p = particles;
   permute(p.x), permute(p.v), permute(p.omega), permute(p.force), permute(p.torque);
   permute(p.radius), permute(p.mass), permute(p.inertia), permute(p.material), permute(p.id);
-  permute(p.attached);
+  permute(p.attached), permute(p.body), permute(p.member), permute(p.share), permute(p.volume);
   for (auto& wc : wall_contacts_) {
     permute(wc.state), permute(wc.touching), permute(wc.force_on_wall), permute(wc.normal_force);
     permute(wc.stiffness);
@@ -135,6 +241,7 @@ void World::apply_order(const std::vector<std::uint32_t>& order) {
     x_at_build_.clear(); // particles were added since the last build: it is rebuilt anyway
   contacts_.renumber(new_of);
   find_attached();
+  reindex_bodies();
 }
 
 void World::find_attached() {
@@ -165,8 +272,14 @@ std::vector<std::int64_t> World::remove_particles(const std::vector<std::size_t>
   std::vector<std::uint8_t> drop(particles.size(), 0);
   std::vector<std::int64_t> ids;
   for (const std::size_t s : slots) {
-    if (!drop[s]) ids.push_back(particles.id[s]);
+    if (drop[s]) continue;
+    ids.push_back(particles.id[s]);
     drop[s] = 1;
+    if (particles.body[s] >= 0) { // a clump goes whole
+      const auto b = static_cast<std::size_t>(particles.body[s]);
+      for (std::uint32_t k = bodies_.first[b]; k < bodies_.first[b + 1]; ++k)
+        drop[bodies_.slot[k]] = 1;
+    }
   }
   std::vector<std::uint32_t> order;
   for (std::uint32_t i = 0; i < particles.size(); ++i)
@@ -189,7 +302,7 @@ void World::compute_pair_forces() {
 #pragma omp parallel for schedule(static) reduction(+ : touching) reduction(max : worst) if (np >= kParallelMin)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
-    const Vec3 d = p.x[j] - p.x[i];
+    const Vec3 d = settings_.periodic.image(p.x[j] - p.x[i]);
     const double rsum = p.radius[i] + p.radius[j];
     const double dist2 = norm2(d);
     auto open_pair = [&] {
@@ -345,6 +458,7 @@ void World::compute_forces() {
   compute_pair_forces();
   gather_forces();       // sets force = gravity + pair forces
   compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
+  gather_body_forces();
   forces_valid_ = true;
 }
 
@@ -367,6 +481,15 @@ void World::step() {
     p.v[i] = v_wall;
     p.omega[i] = {};
   }
+  // Clumps: half a kick of momentum and angular momentum, a drift of the centre and a rotation by
+  // the half-step angular velocity; the members follow.
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    bodies_.v[b] += (half / bodies_.mass[b]) * bodies_.force[b];
+    bodies_.angular_momentum[b] += half * bodies_.torque[b];
+    bodies_.x[b] += dt * bodies_.v[b];
+    bodies_.q[b] = normalized(rotation(bodies_.omega(b), dt) * bodies_.q[b]);
+  }
+  if (bodies_.size() > 0) place_members(true);
   ++steps_;
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
   for (auto& w : walls) w.move_to(time_);
@@ -390,15 +513,34 @@ void World::step() {
     p.v[i] = walls[static_cast<std::size_t>(p.attached[i])].velocity();
     p.omega[i] = {};
   }
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    bodies_.v[b] += (half / bodies_.mass[b]) * bodies_.force[b];
+    bodies_.angular_momentum[b] += half * bodies_.torque[b];
+    const double v2 = norm2(bodies_.v[b]);
+    if (cap > 0.0 && v2 > cap * cap) {
+      bodies_.v[b] *= cap / std::sqrt(v2);
+      ++capped;
+    }
+  }
+  if (bodies_.size() > 0) {
+    place_members(false);
+    for (const std::uint32_t i : bodies_.slot) {
+      const double v2 = norm2(p.v[i]);
+      vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
+    }
+  }
   max_speed2_ = vmax2; // before the cap: a runaway is still seen
   capped_ = capped;
 }
 
 double World::kinetic_energy() const {
   const auto& p = particles;
-  return deterministic_sum<double>(p.size(), [&](std::size_t i) {
-    return 0.5 * p.mass[i] * norm2(p.v[i]) + 0.5 * p.inertia[i] * norm2(p.omega[i]);
-  });
+  double clumps = 0.0;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) clumps += bodies_.kinetic_energy(b);
+  return clumps + deterministic_sum<double>(p.size(), [&](std::size_t i) {
+           if (p.body[i] >= 0) return 0.0; // counted with its clump
+           return 0.5 * p.mass[i] * norm2(p.v[i]) + 0.5 * p.inertia[i] * norm2(p.omega[i]);
+         });
 }
 
 void World::check_stability(double max_overlap, double max_speed) const {
@@ -428,7 +570,8 @@ void World::check_stability(double max_overlap, double max_speed) const {
       if (!contacts_.touching[k]) continue;
       const auto [i, j] = contacts_.pairs[k];
       const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      const double ratio = (p.radius[i] + p.radius[j] - norm(p.x[j] - p.x[i])) / r_eff;
+      const double ratio =
+          (p.radius[i] + p.radius[j] - norm(settings_.periodic.image(p.x[j] - p.x[i]))) / r_eff;
       if (ratio > worst) worst = ratio, worst_pair = k;
     }
     if (worst_pair < contacts_.size()) {

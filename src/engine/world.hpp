@@ -8,8 +8,11 @@
 #include "contact/contact_model.hpp"
 #include "core/binary_stream.hpp"
 #include "engine/contact_store.hpp"
+#include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
+#include "engine/rigid_bodies.hpp"
 #include "engine/wall.hpp"
+#include "powder/clump.hpp"
 
 namespace tamp::engine {
 
@@ -38,6 +41,7 @@ struct EngineSettings {
   // real ones; gravity still pulls on the real mass.
   double mass_scale = 1.0;
   double velocity_cap = 0.0; // > 0: no particle moves faster than this [m/s] (a numerical device)
+  PeriodicXY periodic = {};  // a periodic box in x and y instead of the die's wall
 };
 
 class World {
@@ -52,8 +56,15 @@ public:
   // `density` is the material's; the particle gets density x mass_scale.
   void add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                     std::uint16_t material);
-  // Removes particles (by slot) with their contacts; returns their ids. Only for cases that allow
-  // lost particles explicitly: tamp never deletes a particle on its own.
+  // A rigid clump of spheres with its centre of mass at x, turned by q from its principal frame;
+  // `density` is the material's (the body gets density x mass_scale). Its members are particles
+  // (with the body's id) that never touch each other.
+  void add_clump(std::int64_t id, const Vec3& x, const Quaternion& q,
+                 const powder::ClumpSpec& clump, double density, std::uint16_t material);
+  const RigidBodies& bodies() const noexcept { return bodies_; }
+  // Removes particles (by slot) with their contacts, and any clump with all its members; returns
+  // their ids. Only for cases that allow lost particles explicitly and for the fill's strike-off:
+  // tamp never deletes a particle on its own.
   std::vector<std::int64_t> remove_particles(const std::vector<std::size_t>& slots);
 
   // One velocity-Verlet step (translation and rotation).
@@ -118,6 +129,13 @@ private:
   std::vector<Vec3> x_at_build_;
   std::vector<std::size_t> attached_slots_; // slots of the attached particles (none: no cost)
   void find_attached();
+  RigidBodies bodies_;
+  // The bodies' forces and torques from their members' (gravity at the centre of mass).
+  void gather_body_forces();
+  // Members follow their bodies: positions (when `positions`), velocities and spins.
+  void place_members(bool positions);
+  // After re-ordering or removal: the members' slots again, and bodies without members dropped.
+  void reindex_bodies();
   bool forces_valid_ = false;
   bool rebuild_pending_ = true;
   double time_ = 0.0;

@@ -38,6 +38,13 @@ void World::save(BinaryWriter& out) const {
   out.put_vector(p.force), out.put_vector(p.torque);
   out.put_vector(p.radius), out.put_vector(p.mass), out.put_vector(p.inertia);
   out.put_vector(p.material), out.put_vector(p.id), out.put_vector(p.attached);
+  out.put_vector(p.body), out.put_vector(p.member), out.put_vector(p.share);
+  out.put_vector(p.volume);
+  const auto& b = bodies_;
+  out.put_vector(b.id), out.put_vector(b.x), out.put_vector(b.v), out.put_vector(b.q);
+  out.put_vector(b.angular_momentum), out.put_vector(b.mass), out.put_vector(b.inertia);
+  out.put_vector(b.force), out.put_vector(b.torque), out.put_vector(b.first);
+  out.put_vector(b.offset), out.put_vector(b.slot);
 
   out.put<std::uint64_t>(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -77,6 +84,13 @@ void World::load(BinaryReader& in) {
   in.get_vector(p.force), in.get_vector(p.torque);
   in.get_vector(p.radius), in.get_vector(p.mass), in.get_vector(p.inertia);
   in.get_vector(p.material), in.get_vector(p.id), in.get_vector(p.attached);
+  in.get_vector(p.body), in.get_vector(p.member), in.get_vector(p.share);
+  in.get_vector(p.volume);
+  auto& b = bodies_;
+  in.get_vector(b.id), in.get_vector(b.x), in.get_vector(b.v), in.get_vector(b.q);
+  in.get_vector(b.angular_momentum), in.get_vector(b.mass), in.get_vector(b.inertia);
+  in.get_vector(b.force), in.get_vector(b.torque), in.get_vector(b.first);
+  in.get_vector(b.offset), in.get_vector(b.slot);
   find_attached();
 
   const auto n_walls = in.get<std::uint64_t>();

@@ -98,6 +98,7 @@ public:
     parse_output(output);
     parse_simulation(sim); // the time-step check needs the powder and the laws
     resolve_stop_deceleration();
+    check_pour_gravity();
     if (lab && diag_.ok()) parse_contact_test(*lab);
     if (sweep && diag_.ok()) parse_sweep(*sweep);
     if (!diag_.ok()) throw InputError(diag_);
@@ -159,6 +160,7 @@ private:
 
   void parse_powder(const toml::table& t) {
     TableReader r(t, "powder", file_, diag_);
+    powder_line_ = r.line();
     Powder& p = model_.powder;
     const auto file = r.string("packing_file", Need::optional);
     if (const toml::array* components = r.array("components", Need::optional)) {
@@ -175,6 +177,7 @@ private:
         p.material = material_index(r, "material", *name).value_or(0);
       if (!file) read_sizes(r, p.diameter);
     }
+    if (const toml::array* clump = r.array("clump", Need::optional)) parse_clump(r, *clump);
     const auto count = r.integer("count", Need::optional, Bounds{1.0, 1e8, false, false});
     const auto mass = r.quantity("mass", Dimension::mass, Need::optional, Bounds::positive());
     if (file) {
@@ -203,14 +206,105 @@ private:
     } else if (count && mass) {
       r.error("count", "give either 'count' or 'mass' of the powder, not both");
     } else if (!count && !mass && !r.has("count") && !r.has("mass")) {
-      diag_.error(file_, r.line(), "powder.count",
-                  "required key is missing: give the number of particles 'count' or the total "
-                  "'mass' in kg");
+      // Allowed only for a fill to a height: checked with the process (resolve_fill_supply).
+      p.supply_from_fill_height = true;
     }
     p.count = count;
     p.mass = mass;
     r.finish();
-    if (!file && diag_.ok()) resolve_size_classes();
+    if (!file && !p.supply_from_fill_height && diag_.ok()) resolve_size_classes();
+  }
+
+  // clump = [{ x, y, z, diameter }, ...]: non-spherical particles as rigid clumps of spheres, in
+  // units of the particle's size (its class's diameter).
+  void parse_clump(TableReader& r, const toml::array& arr) {
+    Powder& p = model_.powder;
+    each_table(arr, r.full_key("clump"),
+               "expected a table { x = ..., y = ..., z = ..., diameter = ... }",
+               [&](TableReader& m) {
+                 powder::ClumpMember c;
+                 const auto coordinate = [&](const char* key) {
+                   return m
+                       .quantity(key, Dimension::dimensionless, Need::required,
+                                 Bounds{-10.0, 10.0, false, false})
+                       .value_or(0.0);
+                 };
+                 c.centre = {coordinate("x"), coordinate("y"), coordinate("z")};
+                 c.diameter = m.quantity("diameter", Dimension::dimensionless, Need::required,
+                                         Bounds{0.0, 10.0, true, false})
+                                  .value_or(1.0);
+                 p.clump.push_back(c);
+               });
+    if (arr.size() < 2) {
+      r.error("clump", "a clump needs at least two spheres (one sphere is the default particle)");
+      return;
+    }
+    if (!diag_.ok()) return;
+    // The shape's quadrature resolves every sphere: none smaller than 0.15 of the clump's extent.
+    Vec3 lo = p.clump[0].centre, hi = lo;
+    double smallest = p.clump[0].diameter;
+    for (const auto& m : p.clump) {
+      const double half = 0.5 * m.diameter;
+      lo = {std::min(lo.x, m.centre.x - half), std::min(lo.y, m.centre.y - half),
+            std::min(lo.z, m.centre.z - half)};
+      hi = {std::max(hi.x, m.centre.x + half), std::max(hi.y, m.centre.y + half),
+            std::max(hi.z, m.centre.z + half)};
+      smallest = std::min(smallest, m.diameter);
+    }
+    const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    if (smallest < 0.15 * extent) {
+      r.error("clump", fmt::format("a sphere of diameter {:g} in a clump {:g} across: give spheres "
+                                   "of at least 0.15 of the clump's extent",
+                                   smallest, extent));
+      return;
+    }
+    // One rigid body: every sphere overlaps or touches another, all linked together.
+    std::vector<int> group(p.clump.size());
+    for (std::size_t i = 0; i < group.size(); ++i) group[i] = static_cast<int>(i);
+    auto root = [&](int i) {
+      while (group[static_cast<std::size_t>(i)] != i) i = group[static_cast<std::size_t>(i)];
+      return i;
+    };
+    for (std::size_t i = 0; i < p.clump.size(); ++i)
+      for (std::size_t j = i + 1; j < p.clump.size(); ++j)
+        if (norm(p.clump[i].centre - p.clump[j].centre) <=
+            0.5 * (p.clump[i].diameter + p.clump[j].diameter) * (1.0 + 1e-9))
+          group[static_cast<std::size_t>(root(static_cast<int>(j)))] = root(static_cast<int>(i));
+    for (std::size_t i = 1; i < p.clump.size(); ++i)
+      if (root(static_cast<int>(i)) != root(0)) {
+        r.error("clump", fmt::format("sphere {} does not touch the others: a clump is one body, "
+                                     "each sphere overlapping or touching another",
+                                     i));
+        return;
+      }
+    p.clump_shape = powder::clump_shape(p.clump);
+  }
+
+  // A powder without count or mass is the supply of a fill to a height: enough to fill the die to
+  // that height at a solid fraction of 0.8 (above any random packing); the fill strikes off the
+  // rest.
+  void resolve_fill_supply() {
+    Powder& p = model_.powder;
+    if (!p.supply_from_fill_height) return;
+    const FillStage* f =
+        model_.stages.empty() ? nullptr : std::get_if<FillStage>(&model_.stages.front().spec);
+    if (!f || !f->height) {
+      diag_.error(file_, powder_line_, "powder.count",
+                  "required key is missing: give the number of particles 'count' or the total "
+                  "'mass' in kg (or fill the die to a 'height' in the fill stage)");
+      return;
+    }
+    if (!diag_.ok() || model_.die.radius <= 0) return;
+    // The mass of solid volume 0.8 pi R^2 h, at the mixture's density (its components' mass
+    // fractions over their densities).
+    double specific_volume = 0.0; // [m^3/kg]
+    if (p.components == 0) {
+      specific_volume = 1.0 / model_.materials[p.material].elastic.density;
+    } else {
+      for (const auto& c : p.classes) specific_volume += c.mass_fraction / c.density;
+    }
+    p.mass = 0.8 * model_.die.area() * *f->height / specific_volume;
+    resolve_size_classes();
   }
 
   // The sizes of a powder or of a component: one 'diameter', or a size distribution (into
@@ -400,6 +494,8 @@ private:
         c.material = p.material;
         c.density = model_.materials[p.material].elastic.density;
       }
+    if (!p.clump.empty())
+      for (auto& c : p.classes) c.volume_factor = p.clump_shape.volume_factor();
     if (p.count)
       powder::assign_counts(p.classes, *p.count);
     else if (p.mass)
@@ -411,8 +507,36 @@ private:
   void parse_die(const toml::table& t) {
     TableReader r(t, "die", file_, diag_);
     Die& d = model_.die;
-    d.radius =
-        r.quantity("radius", Dimension::length, Need::required, Bounds::positive()).value_or(0);
+    const std::string shape = r.string("shape", Need::optional).value_or("cylinder");
+    if (shape == "periodic_box") {
+      // Seed 000: a box periodic in x and y between the punches, no die wall.
+      d.periodic_box = true;
+      if (r.has("radius")) {
+        r.error("radius", "a periodic box has no radius: give width_x (and width_y)");
+        r.quantity("radius", Dimension::length, Need::optional, Bounds::positive());
+      }
+      d.width_x =
+          r.quantity("width_x", Dimension::length, Need::required, Bounds::positive()).value_or(0);
+      d.width_y = r.quantity("width_y", Dimension::length, Need::optional, Bounds::positive())
+                      .value_or(d.width_x);
+      if (const double dmax = largest_diameter(model_); dmax > 0 &&
+                                                        std::min(d.width_x, d.width_y) > 0 &&
+                                                        std::min(d.width_x, d.width_y) < 4 * dmax)
+        r.error(d.width_x < 4 * dmax ? "width_x" : "width_y",
+                fmt::format("a periodic box {:g} x {:g} m is narrower than 4 particles (largest "
+                            "diameter {:g} m): a particle would touch its own images",
+                            d.width_x, d.width_y, dmax));
+    } else if (shape != "cylinder") {
+      r.error("shape", fmt::format("unknown die shape '{}'{}", shape,
+                                   suggestion(shape, {"cylinder", "periodic_box"})));
+      for (const char* key : {"radius", "width_x", "width_y"}) // not reported as unknown too
+        r.quantity(key, Dimension::length, Need::optional, Bounds::positive());
+    } else {
+      for (const char* key : {"width_x", "width_y"})
+        if (r.has(key)) r.error(key, fmt::format("'{}' is a key of shape = \"periodic_box\"", key));
+      d.radius =
+          r.quantity("radius", Dimension::length, Need::required, Bounds::positive()).value_or(0);
+    }
     d.height =
         r.quantity("height", Dimension::length, Need::required, Bounds::positive()).value_or(0);
     if (const auto m = r.string("material", Need::required))
@@ -835,11 +959,7 @@ private:
       st.line = r.line();
       const double d = model_.powder.diameter;
       if (*name == "fill") {
-        FillStage f;
-        f.packing_fraction = r.quantity("packing_fraction", Dimension::dimensionless,
-                                        Need::optional, Bounds{0.0, 0.55, true, false})
-                                 .value_or(f.packing_fraction);
-        st.spec = f;
+        st.spec = parse_fill(r);
       } else if (*name == "settle") {
         SettleStage s;
         if (const toml::table* until = r.table("until", Need::optional)) {
@@ -1027,9 +1147,96 @@ private:
     if (!from_file && !model_.stages.empty() && model_.stages.front().name != "fill")
       diag_.error(file_, model_.stages.front().line, "process[0].stage",
                   "the first stage must be 'fill' (or give powder.packing_file)");
+    resolve_fill_supply();
+    check_box_stages();
+    check_clump_support();
     check_stage_order();
     check_fill_fits();
     check_press_targets();
+  }
+
+  FillStage parse_fill(TableReader& r) {
+    FillStage f;
+    const std::string method = r.string("method", Need::optional).value_or("random");
+    if (method == "ballistic")
+      f.method = FillStage::Method::ballistic;
+    else if (method == "pour")
+      f.method = FillStage::Method::pour;
+    else if (method != "random")
+      r.error("method", fmt::format("unknown fill method '{}': expected \"random\", "
+                                    "\"ballistic\" or \"pour\"{}",
+                                    method, suggestion(method, {"random", "ballistic", "pour"})));
+    const bool pour = f.method == FillStage::Method::pour;
+    if (f.method == FillStage::Method::ballistic && r.has("packing_fraction"))
+      r.error("packing_fraction", "a ballistic fill packs as densely as the spheres roll: "
+                                  "remove packing_fraction");
+    f.packing_fraction = r.quantity("packing_fraction", Dimension::dimensionless, Need::optional,
+                                    Bounds{0.0, 0.55, true, false})
+                             .value_or(f.packing_fraction);
+    if (f.method == FillStage::Method::random && r.has("height"))
+      r.error("height", "a random fill places a dilute cloud: fill to a height with method = "
+                        "\"ballistic\" or \"pour\"");
+    f.height = r.quantity("height", Dimension::length, Need::optional, Bounds::positive());
+    const double d_max =
+        model_.powder.classes.empty() ? model_.powder.diameter : largest_diameter(model_);
+    if (!pour)
+      for (const char* key : {"velocity", "layer_thickness", "until", "max_duration"})
+        if (r.has(key)) r.error(key, fmt::format("'{}' is a key of method = \"pour\"", key));
+    f.velocity = r.quantity("velocity", Dimension::velocity, Need::optional, Bounds::non_negative())
+                     .value_or(0.0);
+    f.layer_thickness =
+        r.quantity("layer_thickness", Dimension::length, Need::optional, Bounds::positive())
+            .value_or(5.0 * d_max);
+    if (pour && f.layer_thickness < 2.0 * d_max)
+      r.error("layer_thickness",
+              fmt::format("a layer of {:g} m does not hold the largest particle (diameter {:g} m) "
+                          "with room to spare: give at least twice its diameter",
+                          f.layer_thickness, d_max));
+    if (const toml::table* until = r.table("until", Need::optional)) {
+      TableReader u(*until, r.full_key("until"), file_, diag_);
+      f.kinetic_to_potential = u.quantity("kinetic_to_potential", Dimension::dimensionless,
+                                          Need::required, Bounds::positive())
+                                   .value_or(f.kinetic_to_potential);
+      u.finish();
+    }
+    f.max_duration = r.quantity("max_duration", Dimension::time, Need::optional, Bounds::positive())
+                         .value_or(f.max_duration);
+    return f;
+  }
+
+  // Clumps are filled at random into the die; the ballistic and poured fills, the periodic box,
+  // a packing file and the tensile test's glued layers are built for spheres.
+  void check_clump_support() {
+    if (model_.powder.clump.empty()) return;
+    auto refuse = [&](int line, const std::string& key, const std::string& what) {
+      diag_.error(file_, line, key,
+                  fmt::format("{} is not available for clumps (powder.clump)", what));
+    };
+    if (!model_.powder.packing_file.empty())
+      refuse(powder_line_, "powder.packing_file", "a packing file (its particles are spheres)");
+    if (model_.die.periodic_box) refuse(powder_line_, "die.shape", "the periodic box");
+    for (std::size_t s = 0; s < model_.stages.size(); ++s) {
+      const Stage& st = model_.stages[s];
+      if (const auto* f = std::get_if<FillStage>(&st.spec);
+          f && f->method != FillStage::Method::random)
+        refuse(st.line, fmt::format("process[{}].method", s), "a ballistic or poured fill");
+      if (st.name == "tensile")
+        refuse(st.line, fmt::format("process[{}].stage", s), "the tensile test");
+    }
+  }
+
+  // A periodic box has no die to eject from and no wall to take away: its process presses, holds
+  // and releases.
+  void check_box_stages() {
+    if (!model_.die.periodic_box) return;
+    for (std::size_t s = 0; s < model_.stages.size(); ++s) {
+      const std::string& n = model_.stages[s].name;
+      if (n == "eject" || n == "relax" || n == "diametral" || n == "unconfined" || n == "tensile")
+        diag_.error(file_, model_.stages[s].line, fmt::format("process[{}].stage", s),
+                    fmt::format("'{}' needs the cylindrical die: a periodic box (die.shape) "
+                                "has fill, settle, press, hold and release",
+                                n));
+    }
   }
 
   // A process must make sense as a sequence before it runs: a punch can only hold or release a
@@ -1097,6 +1304,17 @@ private:
     }
   }
 
+  // A poured or deposited bed builds up under gravity (a pour's layers would wait forever).
+  void check_pour_gravity() {
+    if (model_.stages.empty() || norm2(model_.simulation.gravity) > 0) return;
+    const auto* f = std::get_if<FillStage>(&model_.stages.front().spec);
+    if (f && f->method != FillStage::Method::random)
+      diag_.error(file_, model_.stages.front().line, "process[0].method",
+                  fmt::format("a {} fill builds the bed under gravity, and simulation.gravity is "
+                              "zero: give gravity or use method = \"random\"",
+                              f->method == FillStage::Method::pour ? "poured" : "ballistic"));
+  }
+
   // An ejection ends with the punch decelerating at half of gravity unless told otherwise.
   void resolve_stop_deceleration() {
     const double g = std::sqrt(norm2(model_.simulation.gravity));
@@ -1115,8 +1333,8 @@ private:
   // A target position below the height of the fully dense powder cannot be reached.
   void check_press_targets() {
     const Die& d = model_.die;
-    if (d.radius <= 0 || model_.powder.classes.empty()) return;
-    const double dense = powder::total_volume(model_.powder.classes) / (kPi * d.radius * d.radius);
+    if (d.area() <= 0 || model_.powder.classes.empty()) return;
+    const double dense = powder::total_volume(model_.powder.classes) / d.area();
     for (std::size_t s = 0; s < model_.stages.size(); ++s) {
       const auto* p = std::get_if<PressStage>(&model_.stages[s].spec);
       if (!p || !p->target_position) continue;
@@ -1131,15 +1349,51 @@ private:
 
   void check_fill_fits() {
     const Die& d = model_.die;
-    if (model_.stages.empty() || model_.stages.front().name != "fill" || d.radius <= 0 ||
+    if (model_.stages.empty() || model_.stages.front().name != "fill" || d.area() <= 0 ||
         model_.powder.classes.empty() || !diag_.ok())
       return;
     const auto& f = std::get<FillStage>(model_.stages.front().spec);
     const double r = 0.5 * largest_diameter(model_);
     const double solid = powder::total_volume(model_.powder.classes);
-    const double inner = d.radius - r;
-    const double height = solid / (f.packing_fraction * kPi * inner * inner) + 2 * r;
     const double top = d.upper_punch_z.value_or(d.height);
+    if (d.periodic_box) {
+      if (f.method != FillStage::Method::random)
+        diag_.error(file_, model_.stages.front().line, "process[0].method",
+                    "a periodic box is filled by method = \"random\" (the ballistic and poured "
+                    "fills are built for the die)");
+      const double height = solid / (f.packing_fraction * d.area()) + 2 * r;
+      if (d.lower_punch_z + height > top)
+        diag_.error(file_, model_.stages.front().line, "die.height",
+                    fmt::format("the fill needs a box {:.4g} m high at packing_fraction {:g} (the "
+                                "upper punch starts at {:.4g} m): make the box higher, the powder "
+                                "smaller or packing_fraction larger",
+                                height, f.packing_fraction, top));
+      return;
+    }
+    const double inner = d.radius - r;
+    if (inner <= 0) {
+      diag_.error(
+          file_, model_.stages.front().line, "die.radius",
+          fmt::format("the largest particle (diameter {:g} m) does not fit in the die", 2 * r));
+      return;
+    }
+    if (f.method != FillStage::Method::random) {
+      // Ballistic and poured beds pack at about 0.55-0.6 and at least 0.5; a pour also needs
+      // its layer above the bed.
+      const double bed = f.height ? *f.height + 2 * r : solid / (0.5 * kPi * inner * inner) + 2 * r;
+      const double need = bed + (f.method == FillStage::Method::pour ? f.layer_thickness : 0.0);
+      if (d.lower_punch_z + need > top)
+        diag_.error(file_, model_.stages.front().line, "die.height",
+                    fmt::format("the {} fill needs {:.4g} m above the lower punch (the bed {}{}), "
+                                "and the upper punch starts {:.4g} m above it: make the die higher "
+                                "or the powder smaller",
+                                f.method == FillStage::Method::pour ? "poured" : "ballistic", need,
+                                f.height ? "to the fill height" : "at a solid fraction of 0.5",
+                                f.method == FillStage::Method::pour ? ", plus the pour layer" : "",
+                                top - d.lower_punch_z));
+      return;
+    }
+    const double height = fill_volume(model_) / (f.packing_fraction * kPi * inner * inner) + 2 * r;
     if (height > top)
       diag_.error(file_, model_.stages.front().line, "die.height",
                   fmt::format("the fill needs a die {:.4g} m high at packing_fraction {:g} (the "
@@ -1428,9 +1682,15 @@ private:
   double powder_diameter() const {
     const Powder& p = model_.powder;
     if (p.packing.empty()) {
-      if (p.classes.empty()) return p.diameter;
-      double d = p.classes.front().diameter; // a mixture's classes are not sorted
-      for (const auto& c : p.classes) d = std::min(d, c.diameter);
+      double d = p.diameter;
+      if (!p.classes.empty()) {
+        d = p.classes.front().diameter; // a mixture's classes are not sorted
+        for (const auto& c : p.classes) d = std::min(d, c.diameter);
+      }
+      // A clump's smallest sphere (its member's mass stands in for the body's, which is larger:
+      // the step is on the safe side).
+      const auto& members = p.clump_shape.diameters;
+      if (!members.empty()) d *= *std::min_element(members.begin(), members.end());
       return d;
     }
     double d = p.packing.front().diameter;
@@ -1442,6 +1702,7 @@ private:
   std::string file_, base_dir_;
   Diagnostics diag_;
   Model model_;
+  int powder_line_ = 0; // of [powder], for errors found once the process is known
 };
 
 } // namespace
@@ -1484,11 +1745,20 @@ double particle_mass(const Model& model) {
   const double r = 0.5 * (c.empty() ? model.powder.diameter : c.front().diameter);
   const double rho =
       c.empty() ? model.materials[model.powder.material].elastic.density : c.front().density;
-  return rho * (4.0 / 3.0) * kPi * r * r * r;
+  const double factor = c.empty() ? 1.0 : c.front().volume_factor; // a clump's volume
+  return rho * (4.0 / 3.0) * kPi * r * r * r * factor;
 }
 
 double powder_mass(const Model& model) {
   return powder::total_mass(model.powder.classes);
+}
+
+double fill_volume(const Model& model) {
+  const double solid = powder::total_volume(model.powder.classes);
+  const auto& p = model.powder;
+  if (p.clump.empty()) return solid;
+  const double bounding = 2.0 * p.clump_shape.bounding_radius;
+  return solid * bounding * bounding * bounding / p.clump_shape.volume_factor();
 }
 
 std::int64_t particle_count(const Model& model) {
@@ -1500,6 +1770,8 @@ double largest_diameter(const Model& model) {
   const auto& c = model.powder.classes;
   double d = c.empty() ? model.powder.diameter : 0.0;
   for (const auto& k : c) d = std::max(d, k.diameter); // a mixture's classes are not sorted
+  // A clump's extent: the diameter of its bounding sphere about the centroid.
+  if (!model.powder.clump.empty()) d *= 2.0 * model.powder.clump_shape.bounding_radius;
   return d;
 }
 
@@ -1666,22 +1938,49 @@ std::string describe(const Model& m) {
                        "fraction {:.4g} (asked {:.4g})\n",
                        c.diameter, static_cast<double>(c.count) / n, c.count,
                        static_cast<double>(c.count) * M_PI / 6.0 * c.diameter * c.diameter *
-                           c.diameter / volume,
+                           c.diameter * c.volume_factor / volume,
                        c.mass_fraction);
     o += fmt::format("]\ncount = {}  # total {:.6g} kg\n\n", particle_count(m), powder_mass(m));
   }
+  if (!p.clump.empty()) {
+    o.pop_back(); // the clump's spheres belong to [powder]
+    o += fmt::format("# clump: volume {:.6g} d^3, principal moments {:.6g} {:.6g} {:.6g} rho d^5\n"
+                     "clump = [\n",
+                     p.clump_shape.volume, p.clump_shape.inertia.x, p.clump_shape.inertia.y,
+                     p.clump_shape.inertia.z);
+    for (const auto& q : p.clump)
+      o += fmt::format("  {{ x = {:.17g}, y = {:.17g}, z = {:.17g}, diameter = {:.17g} }},\n",
+                       q.centre.x, q.centre.y, q.centre.z, q.diameter);
+    o += "]\n\n";
+  }
   const auto& d = m.die;
-  o += fmt::format("[die]\nradius = {:g}\nheight = {:g}\nmaterial = \"{}\"\npunch_material = "
+  o += d.periodic_box
+           ? fmt::format("[die]\nshape = \"periodic_box\"\nwidth_x = {:g}\nwidth_y = {:g}\n",
+                         d.width_x, d.width_y)
+           : fmt::format("[die]\nradius = {:g}\n", d.radius);
+  o += fmt::format("height = {:g}\nmaterial = \"{}\"\npunch_material = "
                    "\"{}\"\nupper_punch_start = {:g}\n\n",
-                   d.radius, d.height, m.materials[d.wall_material].name,
-                   m.materials[d.punch_material].name, d.upper_punch_z.value_or(d.height));
+                   d.height, m.materials[d.wall_material].name, m.materials[d.punch_material].name,
+                   d.upper_punch_z.value_or(d.height));
   for (const auto& st : m.stages) {
     o += fmt::format("[[process]]\nstage = \"{}\"\n", st.name);
     std::visit(
         [&](const auto& spec) {
           using T = std::decay_t<decltype(spec)>;
-          if constexpr (std::is_same_v<T, FillStage>)
-            o += fmt::format("packing_fraction = {:g}\n", spec.packing_fraction);
+          if constexpr (std::is_same_v<T, FillStage>) {
+            using M = FillStage::Method;
+            o += fmt::format("method = \"{}\"\n", spec.method == M::random      ? "random"
+                                                  : spec.method == M::ballistic ? "ballistic"
+                                                                                : "pour");
+            if (spec.method != M::ballistic)
+              o += fmt::format("packing_fraction = {:g}\n", spec.packing_fraction);
+            if (spec.height) o += fmt::format("height = {:g}\n", *spec.height);
+            if (spec.method == M::pour)
+              o += fmt::format("velocity = {:g}\nlayer_thickness = {:g}\nuntil = {{ "
+                               "kinetic_to_potential = {:g} }}\nmax_duration = {:g}\n",
+                               spec.velocity, spec.layer_thickness, spec.kinetic_to_potential,
+                               spec.max_duration);
+          }
           if constexpr (std::is_same_v<T, SettleStage>)
             o += fmt::format("until = {{ kinetic_to_potential = {:g} }}\nmax_duration = "
                              "{:g}\ncheck_interval = {:g}\n",

@@ -22,6 +22,9 @@ double particle_mass(const Model& model);
 std::int64_t particle_count(const Model& model);
 // Total mass of the powder's size classes [kg], and the largest class diameter [m].
 double powder_mass(const Model& model);
-double largest_diameter(const Model& model);
+double largest_diameter(const Model& model); // a clump's: of its bounding sphere
+// The volume a random fill places: the particles' solid volume, or for clumps their bounding
+// spheres' (the fill inserts those) [m^3].
+double fill_volume(const Model& model);
 
 } // namespace tamp::io

@@ -12,6 +12,7 @@
 #include "contact/effective.hpp"
 #include "core/table1d.hpp"
 #include "core/vec3.hpp"
+#include "powder/clump.hpp"
 #include "powder/size_distribution.hpp"
 
 namespace tamp::io {
@@ -54,21 +55,48 @@ struct Powder {
   std::vector<powder::SizeClass> classes;
   powder::Basis basis = powder::Basis::number; // of the fractions as given
   std::size_t components = 0; // a mixture's components (0: one material, `material`)
-  std::string packing_file;   // initial particles from a file instead of a fill stage
+  // Non-spherical particles: every particle is a rigid clump of these spheres (in units of its
+  // class's diameter); empty: spheres.
+  std::vector<powder::ClumpMember> clump;
+  powder::ClumpShape clump_shape;
+  std::string packing_file; // initial particles from a file instead of a fill stage
+  // Neither count nor mass given: the fill's `height` decides, and the supply is enough to fill
+  // the die to it at any packing (its mass at solid fraction 0.8).
+  bool supply_from_fill_height = false;
   std::vector<PackedParticle> packing;
 };
 
 struct Die {
-  double radius = 0.0; // [m]
-  double height = 0.0; // [m]
+  double radius = 0.0; // [m] (0 for a periodic box)
+  // A box periodic in x and y, centred on the axis, between the punches, instead of the
+  // cylindrical die (seed 000's periodic domain): no die wall.
+  bool periodic_box = false;
+  double width_x = 0.0, width_y = 0.0; // the box's periods [m]
+  double height = 0.0;                 // [m]
   std::uint16_t wall_material = 0;
   std::uint16_t punch_material = 0;
   double lower_punch_z = 0.0;          // [m], also the floor of the die
   std::optional<double> upper_punch_z; // initial position [m]; default: the die top
+  double area() const noexcept {       // of a punch face [m^2]
+    return periodic_box ? width_x * width_y : 3.14159265358979323846 * radius * radius;
+  }
 };
 
+// fill: how the powder gets into the die.
+//   random: random sequential insertion into the region the powder fills at packing_fraction
+//           (a dilute cloud that a settle stage lets fall);
+//   ballistic: deposition one sphere at a time, each rolling down until stable (seed 001);
+//   pour: gravity pouring, layer after layer dropped from the top of the die.
+// With `height` (ballistic, pour) the die is filled to that level and the excess struck off.
 struct FillStage {
-  double packing_fraction = 0.3; // solid fraction of the insertion region [-]
+  enum class Method { random, ballistic, pour };
+  Method method = Method::random;
+  double packing_fraction = 0.3; // solid fraction of the region (random) or of each layer (pour)
+  std::optional<double> height;  // fill level above the lower punch [m]
+  double velocity = 0.0;         // pour: downward speed of the particles as they enter [m/s]
+  double layer_thickness = 0.0;  // pour: thickness of each layer [m]
+  double kinetic_to_potential = 1e-4; // pour: at rest once E_kin / E_pot is below this [-]
+  double max_duration = 2.0;          // pour: [s]
 };
 struct SettleStage {
   double kinetic_to_potential = 1e-5; // stop when E_kin / E_pot falls below this [-]

@@ -93,7 +93,7 @@ void assign_counts(std::vector<SizeClass>& classes, std::int64_t total) {
 
 void assign_counts_by_mass(std::vector<SizeClass>& classes, double total_mass) {
   for (auto& c : classes) {
-    const double m = c.density * ball_volume(c.diameter);
+    const double m = c.density * ball_volume(c.diameter) * c.volume_factor;
     c.count = std::llround(c.mass_fraction * total_mass / m);
     if (c.count == 0 && c.mass_fraction > 0.0) c.count = 1;
   }
@@ -110,7 +110,7 @@ double total_volume(const std::vector<SizeClass>& classes) {
     // Written as n (4/3) pi r^3, in this order: a monodisperse fill then draws exactly the
     // particles it drew before size distributions existed (the same region to the last bit).
     const double r = 0.5 * c.diameter;
-    v += static_cast<double>(c.count) * (4.0 / 3.0) * kPi * r * r * r;
+    v += static_cast<double>(c.count) * (4.0 / 3.0) * kPi * r * r * r * c.volume_factor;
   }
   return v;
 }
@@ -118,7 +118,7 @@ double total_volume(const std::vector<SizeClass>& classes) {
 double total_mass(const std::vector<SizeClass>& classes) {
   double m = 0.0;
   for (const auto& c : classes)
-    m += c.density * static_cast<double>(c.count) * ball_volume(c.diameter);
+    m += c.density * static_cast<double>(c.count) * ball_volume(c.diameter) * c.volume_factor;
   return m;
 }
 
@@ -130,7 +130,7 @@ std::vector<SizeClass> mix(const std::vector<Component>& components) {
       c.mass_fraction *= comp.mass_fraction;
       c.material = comp.material;
       c.density = comp.density;
-      c.number_fraction = c.mass_fraction / (c.density * ball_volume(c.diameter));
+      c.number_fraction = c.mass_fraction / (c.density * ball_volume(c.diameter) * c.volume_factor);
       number += c.number_fraction;
       out.push_back(c);
     }

@@ -21,6 +21,8 @@ struct SizeClass {
   std::int64_t count = 0;       // particles in the class
   std::uint16_t material = 0;   // of a mixture's component (index into the case's materials)
   double density = 0.0;         // of the material [kg/m^3]
+  // A particle's volume over pi/6 d^3: 1 for a sphere, a clump's template's (ClumpShape).
+  double volume_factor = 1.0;
 };
 
 // A mixture's component: its size classes (fractions within the component) and its share of the

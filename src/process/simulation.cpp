@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 volatile std::sig_atomic_t g_stop_signal = 0;
 constexpr std::uint64_t kCheckpointMagic = 0x54504b4350414d54ULL; // "TAMPCKPT"
-constexpr std::uint32_t kCheckpointVersion = 4;                   // 4: wall axes, stage results
+constexpr std::uint32_t kCheckpointVersion = 5; // 4: wall axes, stage results; 5: test stages
 } // namespace
 
 void request_stop(int signal) noexcept {
@@ -43,6 +43,9 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   settings.mass_scale = model.simulation.mass_scaling;
   settings.velocity_cap = model.simulation.velocity_cap;
   settings.skin = model.simulation.skin;
+  if (model.die.periodic_box)
+    settings.periodic = {-0.5 * model.die.width_x, -0.5 * model.die.width_y, model.die.width_x,
+                         model.die.width_y};
   engine::World world(settings, model.materials.size(), model.models, model.model_of_pair);
   const io::Die& d = model.die;
 
@@ -61,6 +64,7 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   cylinder.material = d.wall_material;
   cylinder.radius = d.radius;
   cylinder.top = d.height;
+  cylinder.active = !d.periodic_box; // kept (inactive) so that every case has the same walls
   cylinder.set_motion({}, 0.0);
 
   engine::Wall upper;
@@ -80,6 +84,7 @@ engine::World build_world(const io::Model& model, analysis::DieWalls& die) {
   world.add_wall(upper);
   die.radius = d.radius;
   die.top = d.height;
+  if (d.periodic_box) die.box_area = d.area();
   // The platens of a diametral test: infinite planes facing each other across x, out of the way
   // (inactive) until the test places them against the ejected compact.
   for (const auto& stage : model.stages)
@@ -114,6 +119,14 @@ std::vector<std::size_t> escaped_particles(const engine::World& w, const analysi
   const auto& p = w.particles;
   const double lower = w.walls[die.lower].point.z, upper = w.walls[die.upper].point.z;
   std::vector<std::size_t> out;
+  if (die.box_area > 0.0) { // a periodic box: only the punches bound it
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool inside = std::isfinite(p.x[i].x) && std::isfinite(p.x[i].y) &&
+                          p.x[i].z >= lower - p.radius[i] && p.x[i].z <= upper + p.radius[i];
+      if (!inside) out.push_back(i);
+    }
+    return out;
+  }
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double rho = std::hypot(p.x[i].x, p.x[i].y);
     // Inside the die, or above it on the lower punch, or anywhere on it once the die wall is taken
@@ -455,9 +468,28 @@ private:
   void finish() {
     summary_.wall_clock = wall_clock_before_ + session_seconds();
     summary_.particles = world_.particles.size();
+    summary_.clumps = world_.bodies().size();
     summary_.total_mass = 0.0;
-    for (const double m : world_.particles.mass) summary_.total_mass += m;
+    for (std::size_t i = 0; i < world_.particles.size(); ++i)
+      summary_.total_mass += world_.particles.mass[i] * world_.particles.share[i];
     summary_.total_mass /= model_.simulation.mass_scaling; // the real mass
+    // Particles per size class in the die at the end (a fill to a height strikes off part of the
+    // supply): a class is its diameter and material, and a particle's radius is exactly half
+    // its class's diameter.
+    summary_.class_counts.assign(model_.powder.classes.size(), 0);
+    const auto& p = world_.particles;
+    // A clump counts once, by its first member, whose diameter is the class's times the
+    // template's first sphere's.
+    const auto& clump = model_.powder.clump_shape.diameters;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t k = 0; k < model_.powder.classes.size(); ++k)
+        if (p.member[i] == 0 &&
+            2.0 * p.radius[i] ==
+                model_.powder.classes[k].diameter * (p.body[i] >= 0 ? clump[0] : 1.0) &&
+            p.material[i] == model_.powder.classes[k].material) {
+          ++summary_.class_counts[k];
+          break;
+        }
     summary_.steps = world_.steps();
     summary_.particle_steps_per_second =
         summary_.wall_clock > 0 ? static_cast<double>(summary_.particles) *

@@ -30,9 +30,11 @@ struct StageRecord {
 
 struct RunSummary {
   std::string out_dir;
-  std::size_t particles = 0;
+  std::size_t particles = 0; // spheres, a clump's members each
+  std::size_t clumps = 0;
   std::size_t lost_particles = 0; // removed because they left the die (allow_lost_particles)
   double total_mass = 0.0;
+  std::vector<std::int64_t> class_counts; // per size class of the case, in the die at the end
   std::int64_t steps = 0;
   double wall_clock = 0.0;
   double particle_steps_per_second = 0.0;

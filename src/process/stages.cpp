@@ -6,6 +6,7 @@
 
 #include "core/diagnostics.hpp"
 #include "io/case_file.hpp"
+#include "powder/ballistic_deposition.hpp"
 #include "powder/insertion.hpp"
 #include "process/failure_detector.hpp"
 #include "process/stage.hpp"
@@ -51,19 +52,121 @@ void servo_punch(engine::Wall& punch, double target_force, double max_speed, dou
   punch.set_motion(std::move(m), t);
 }
 
-// fill: random sequential insertion into the die, from the lower punch up to the height at which
-// the powder occupies `packing_fraction` of the region. Instantaneous: no time steps.
+// The particles of the powder in a random order (the same for a seed), for fills that build the
+// bed bottom up: a prefix of the list is a sample of the whole size distribution.
+std::vector<powder::ParticleSpec> shuffled_particles(const io::Model& m, Rng& rng) {
+  std::vector<powder::ParticleSpec> list = powder::particle_list(m.powder.classes);
+  for (std::size_t i = list.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(rng.uniform() * static_cast<double>(i));
+    std::swap(list[i - 1], list[std::min(j, i - 1)]);
+  }
+  return list;
+}
+
+// What a fill reports: the bed it made.
+std::vector<StageResult> fill_results(const StageContext& c, std::size_t struck_off,
+                                      std::size_t unsettled) {
+  const auto& p = c.world.particles;
+  const double floor = c.world.walls[c.die.lower].point.z;
+  double top = floor, mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    top = std::max(top, p.x[i].z + p.radius[i]);
+    mass += p.mass[i] * p.share[i] / c.world.settings().mass_scale;
+  }
+  const double height = top - floor;
+  const double fraction =
+      height > 0 ? analysis::solid_volume(p) / (c.die.punch_area() * height) : 0.0;
+  return {{"particles", static_cast<double>(p.size())},
+          {"mass_kg", mass},
+          {"bed_height_m", height},
+          {"solid_fraction", fraction},
+          {"struck_off_particles", static_cast<double>(struck_off)},
+          {"unsettled_particles", static_cast<double>(unsettled)}};
+}
+
+// Strikes off the powder above the fill height (the centres above it), as the fill shoe's edge
+// wipes a die level; throws if the powder did not reach the height. Returns how many it removed.
+std::size_t strike_off(StageContext& c, double height) {
+  const auto& p = c.world.particles;
+  const double level = c.world.walls[c.die.lower].point.z + height;
+  std::vector<std::size_t> above;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    top = std::max(top, p.x[i].z + p.radius[i]);
+    if (p.x[i].z > level) above.push_back(i);
+  }
+  if (top < level)
+    throw RunError(fmt::format(
+        "fill: the powder fills the die only to {:.4g} m above the lower punch, below the fill "
+        "height of {:.4g} m: give more powder (powder.count or powder.mass, or leave both out and "
+        "the fill takes what it needs) or a lower height",
+        top - c.world.walls[c.die.lower].point.z, height));
+  c.world.remove_particles(above);
+  c.world.ensure_forces();
+  return above.size();
+}
+
+void add_particles(StageContext& c, const std::vector<powder::ParticleSpec>& list,
+                   std::size_t first, const std::vector<Vec3>& x, const Vec3& velocity) {
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const auto& q = list[first + k];
+    c.world.add_particle(static_cast<std::int64_t>(first + k + 1), x[k], 0.5 * q.diameter,
+                         q.density, q.material);
+    c.world.particles.v.back() = velocity;
+  }
+}
+
+// fill, random: random sequential insertion into the die, from the lower punch up to the height
+// at which the powder occupies `packing_fraction` of the region; ballistic: deposition sphere by
+// sphere, struck off at the fill height. Both instantaneous: no time steps.
 class Fill final : public Stage {
 public:
   explicit Fill(const io::FillStage& s) : spec_(s) {}
   void begin(StageContext& c) override {
     const io::Model& m = c.model;
+    const double floor = c.world.walls[c.die.lower].point.z;
+    if (spec_.method == io::FillStage::Method::ballistic) {
+      const auto list = shuffled_particles(m, c.rng);
+      std::vector<double> diameters;
+      for (const auto& q : list) diameters.push_back(q.diameter);
+      const auto deposit = powder::deposit_ballistic({m.die.radius, floor}, diameters, c.rng);
+      check_below_upper_punch(c, list, deposit.centres);
+      add_particles(c, list, 0, deposit.centres, {});
+      unsettled_ = deposit.unsettled;
+      if (spec_.height) struck_off_ = strike_off(c, *spec_.height);
+      if (unsettled_ > 0)
+        c.warnings.push_back(fmt::format(
+            "ballistic fill: {} of {} particles were wedged before they found a stable rest "
+            "(they touch their supports without overlap; a settle stage lets them find it)",
+            unsettled_, list.size()));
+      return;
+    }
     const double r = 0.5 * io::largest_diameter(m);
-    const double inner = m.die.radius - r;
     const double solid = powder::total_volume(m.powder.classes);
+    if (!m.powder.clump.empty()) {
+      fill_clumps(c, r);
+      return;
+    }
+    if (m.die.periodic_box) {
+      const std::vector<powder::ParticleSpec> particles = powder::particle_list(m.powder.classes);
+      std::vector<double> diameters;
+      for (const auto& q : particles) diameters.push_back(q.diameter);
+      const powder::PeriodicBoxRegion box{-0.5 * m.die.width_x,
+                                          -0.5 * m.die.width_y,
+                                          m.die.width_x,
+                                          m.die.width_y,
+                                          floor,
+                                          floor + solid / (spec_.packing_fraction * m.die.area()) +
+                                              2.0 * r};
+      add_particles(
+          c, particles, 0,
+          powder::insert_random_sequential(box, diameters, 0.02 * diameters.back(), c.rng), {});
+      return;
+    }
+    const double inner = m.die.radius - r;
     powder::CylinderRegion region;
     region.radius = m.die.radius;
-    region.z_low = c.world.walls[c.die.lower].point.z;
+    region.z_low = floor;
     region.z_high =
         region.z_low + solid / (spec_.packing_fraction * M_PI * inner * inner) + 2.0 * r;
     const std::vector<powder::ParticleSpec> particles = powder::particle_list(m.powder.classes);
@@ -71,20 +174,188 @@ public:
     for (const auto& q : particles) diameters.push_back(q.diameter);
     const auto x =
         powder::insert_random_sequential(region, diameters, 0.02 * diameters.back(), c.rng);
-    for (std::size_t k = 0; k < x.size(); ++k)
-      c.world.add_particle(static_cast<std::int64_t>(k + 1), x[k], 0.5 * diameters[k],
-                           particles[k].density, particles[k].material);
+    add_particles(c, particles, 0, x, {});
   }
   bool done(StageContext&) override { return true; }
   double progress(const StageContext&) const override { return 1.0; }
-  std::string ended_by() const override { return "all particles inserted"; }
+  std::string ended_by() const override {
+    return spec_.height ? "filled to the height and struck off" : "all particles inserted";
+  }
+  std::vector<StageResult> results(const StageContext& c) const override {
+    return fill_results(c, struck_off_, unsettled_);
+  }
 
 private:
+  // Clumps: their bounding spheres are inserted as spheres are (so the clumps cannot overlap),
+  // each clump turned at random (uniformly over orientations, Shoemake's method).
+  void fill_clumps(StageContext& c, double r) const {
+    const io::Model& m = c.model;
+    const auto& shape = m.powder.clump_shape;
+    const double floor = c.world.walls[c.die.lower].point.z, inner = m.die.radius - r;
+    const powder::CylinderRegion region{
+        m.die.radius, floor,
+        floor + io::fill_volume(m) / (spec_.packing_fraction * M_PI * inner * inner) + 2.0 * r};
+    const auto particles = powder::particle_list(m.powder.classes);
+    std::vector<double> bounding;
+    for (const auto& q : particles) bounding.push_back(2.0 * shape.bounding_radius * q.diameter);
+    const auto x =
+        powder::insert_random_sequential(region, bounding, 0.02 * bounding.back(), c.rng);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double d = particles[k].diameter;
+      const powder::ClumpSpec spec = shape.at_size(d);
+      const double u1 = c.rng.uniform(), u2 = 2.0 * M_PI * c.rng.uniform(),
+                   u3 = 2.0 * M_PI * c.rng.uniform();
+      const engine::Quaternion q{std::sqrt(1 - u1) * std::sin(u2), std::sqrt(1 - u1) * std::cos(u2),
+                                 std::sqrt(u1) * std::sin(u3), std::sqrt(u1) * std::cos(u3)};
+      c.world.add_clump(static_cast<std::int64_t>(k + 1), x[k], q, spec, particles[k].density,
+                        particles[k].material);
+    }
+  }
+
+  static void check_below_upper_punch(const StageContext& c,
+                                      const std::vector<powder::ParticleSpec>& list,
+                                      const std::vector<Vec3>& x) {
+    const double ceiling = c.world.walls[c.die.upper].point.z;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (x[k].z + 0.5 * list[k].diameter > ceiling)
+        throw RunError(fmt::format(
+            "fill: the deposited powder rises above the upper punch at {:.4g} m: make the die "
+            "higher (die.height), or fill to a height",
+            ceiling));
+  }
+
   io::FillStage spec_;
+  std::size_t struck_off_ = 0, unsettled_ = 0;
+};
+
+// fill, pour: gravity pouring. The shuffled powder enters layer by layer at the top of the die
+// (each layer placed without overlaps at `packing_fraction`, moving down at `velocity`); the next
+// layer enters when the last one has fallen out of the layer's space. The stage ends when all
+// particles are in and the bed rests (E_kin/E_pot below the threshold), then strikes off the
+// powder above the fill height.
+class Pour final : public Stage {
+public:
+  explicit Pour(const io::FillStage& s) : spec_(s) {}
+  void begin(StageContext& c) override {
+    pending_ = shuffled_particles(c.model, c.rng);
+    total_ = pending_.size();
+    const double d_max = io::largest_diameter(c.model);
+    layer_top_ = c.world.walls[c.die.upper].point.z - 0.05 * d_max;
+    layer_bottom_ = layer_top_ - spec_.layer_thickness;
+    next_check_ = c.world.time();
+  }
+  bool done(StageContext& c) override {
+    if (c.world.time() < next_check_) return false;
+    next_check_ += kCheckInterval;
+    if (elapsed(c) >= spec_.max_duration) {
+      if (inserted_ < total_)
+        throw RunError(fmt::format(
+            "fill (pour): only {} of {} particles entered the die in max_duration = {:g} s: the "
+            "bed has reached the pour layer at the top of the die (make the die higher or fill to "
+            "a lower height) or the pour needs longer (max_duration)",
+            inserted_, total_, spec_.max_duration));
+      c.warnings.push_back(fmt::format("fill (pour) hit max_duration = {:g} s before the bed came "
+                                       "to rest (last E_kin/E_pot {:.3g})",
+                                       spec_.max_duration, ratio_));
+      return finish(c, "max_duration");
+    }
+    if (inserted_ < total_) {
+      if (layer_clear(c)) insert_layer(c);
+      return false;
+    }
+    const double pe = analysis::potential_energy(c.world, c.world.walls[c.die.lower].point.z);
+    ratio_ = pe > 0 ? c.world.kinetic_energy() / pe : 0.0;
+    if (ratio_ < spec_.kinetic_to_potential)
+      return finish(c, fmt::format("all poured, E_kin/E_pot = {:.3g} < {:g}", ratio_,
+                                   spec_.kinetic_to_potential));
+    return false;
+  }
+  double progress(const StageContext& c) const override {
+    const double by_time = elapsed(c) / spec_.max_duration;
+    return std::max(by_time, 0.9 * static_cast<double>(inserted_) /
+                                 static_cast<double>(std::max<std::size_t>(total_, 1)));
+  }
+  std::string ended_by() const override { return ended_by_; }
+  std::vector<StageResult> results(const StageContext& c) const override {
+    return fill_results(c, struck_off_, 0);
+  }
+  void save(BinaryWriter& out) const override {
+    out.put<std::uint64_t>(pending_.size());
+    for (const auto& q : pending_) out.put(q.diameter), out.put(q.material), out.put(q.density);
+    out.put<std::uint64_t>(total_), out.put<std::uint64_t>(inserted_);
+    out.put(next_check_), out.put(ratio_), out.put(layer_top_), out.put(layer_bottom_);
+  }
+  void load(BinaryReader& in) override {
+    std::uint64_t n = 0, total = 0, inserted = 0;
+    in.get(n);
+    pending_.resize(n);
+    for (auto& q : pending_) in.get(q.diameter), in.get(q.material), in.get(q.density);
+    in.get(total), in.get(inserted);
+    total_ = total, inserted_ = inserted;
+    in.get(next_check_), in.get(ratio_), in.get(layer_top_), in.get(layer_bottom_);
+  }
+
+private:
+  static constexpr double kCheckInterval = 1e-3; // [s]
+
+  // No particle reaches into the layer's space.
+  bool layer_clear(const StageContext& c) const {
+    const auto& p = c.world.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.x[i].z + p.radius[i] > layer_bottom_) return false;
+    return true;
+  }
+
+  // The next particles whose volume fills `packing_fraction` of the layer, placed in it.
+  void insert_layer(StageContext& c) {
+    const double inner = c.model.die.radius - 0.5 * io::largest_diameter(c.model);
+    const double room =
+        spec_.packing_fraction * M_PI * inner * inner * (layer_top_ - layer_bottom_);
+    std::vector<double> diameters;
+    double volume = 0.0;
+    for (std::size_t k = inserted_; k < total_; ++k) {
+      const double d = pending_[k - inserted_].diameter;
+      const double v = M_PI / 6.0 * d * d * d;
+      if (!diameters.empty() && volume + v > room) break;
+      diameters.push_back(d), volume += v;
+    }
+    const powder::CylinderRegion region{c.model.die.radius, layer_bottom_, layer_top_};
+    const auto x =
+        powder::insert_random_sequential(region, diameters, 0.02 * diameters.back(), c.rng);
+    std::vector<powder::ParticleSpec> layer(
+        pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(diameters.size()));
+    // Ids continue the count of the particles poured so far.
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const auto& q = layer[k];
+      c.world.add_particle(static_cast<std::int64_t>(inserted_ + k + 1), x[k], 0.5 * q.diameter,
+                           q.density, q.material);
+      c.world.particles.v.back() = {0.0, 0.0, -spec_.velocity};
+    }
+    pending_.erase(pending_.begin(),
+                   pending_.begin() + static_cast<std::ptrdiff_t>(diameters.size()));
+    inserted_ += diameters.size();
+    c.world.ensure_forces();
+  }
+
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    if (spec_.height) {
+      struck_off_ = strike_off(c, *spec_.height);
+      ended_by_ += ", struck off at the fill height";
+    }
+    return true;
+  }
+
+  io::FillStage spec_;
+  std::vector<powder::ParticleSpec> pending_; // not yet poured, in pouring order
+  std::size_t total_ = 0, inserted_ = 0, struck_off_ = 0;
+  double next_check_ = 0.0, ratio_ = 0.0, layer_top_ = 0.0, layer_bottom_ = 0.0;
+  std::string ended_by_;
 };
 
 // settle: gravity only, until E_kin / E_pot stays below the threshold (checked every
-// check_interval, and only once the bed has started moving: a bed at rest at t = 0 is not settled).
+// check_interval, and only once the bed has started moving or has had the time to: a cloud at
+// rest at t = 0 is not settled).
 class Settle final : public Stage {
 public:
   explicit Settle(const io::SettleStage& s) : spec_(s) {}
@@ -102,7 +373,12 @@ public:
     next_check_ += spec_.check_interval;
     const double pe = analysis::potential_energy(c.world, c.world.walls[c.die.lower].point.z);
     ratio_ = pe > 0 ? c.world.kinetic_energy() / pe : 0.0;
-    if (ratio_ > spec_.kinetic_to_potential) armed_ = true;
+    // A bed that has not moved by the time a free particle falls one diameter rests on its
+    // supports already (a ballistic fill): it is settled once it is quiet.
+    const double g = norm(c.world.settings().gravity);
+    if (ratio_ > spec_.kinetic_to_potential ||
+        (g > 0 && elapsed(c) >= std::sqrt(2.0 * io::largest_diameter(c.model) / g)))
+      armed_ = true;
     if (armed_ && ratio_ < spec_.kinetic_to_potential) {
       ended_by_ = fmt::format("E_kin/E_pot = {:.3g} < {:g}", ratio_, spec_.kinetic_to_potential);
       return true;
@@ -433,14 +709,96 @@ private:
   io::RelaxStage spec_;
 };
 
+// The tests that load a compact until it fails (diametral, unconfined, tensile): each feeds its
+// force and the travel of its platens or punch to one FailureDetector, ends at a failure, and
+// gives up with a warning once the travel reaches max_strain of the specimen's size.
+class StrengthTest : public Stage {
+public:
+  double progress(const StageContext&) const override { return travel_ / (max_strain_ * size_); }
+  std::string ended_by() const override { return ended_by_; }
+  void save(BinaryWriter& out) const override {
+    save_own(out);
+    out.put(size_), out.put(travel_);
+    detector_.save(out);
+    out.put_string(ended_by_);
+  }
+  void load(BinaryReader& in) override {
+    load_own(in);
+    in.get(size_), in.get(travel_);
+    detector_ = make_detector();
+    detector_.load(in);
+    ended_by_ = in.get_string();
+  }
+
+protected:
+  // what: the test and its force in words ("diametral test", "the platens closed", "force").
+  struct Words {
+    const char* test;
+    const char* travelled;
+    const char* force;
+  };
+  StrengthTest(double end_fraction, double max_strain, double smoothing, double arming, Words words)
+      : end_fraction_(end_fraction), max_strain_(max_strain), smoothing_(smoothing),
+        arming_(arming), words_(words) {}
+
+  // The specimen's size (its diameter or height), once known in begin().
+  void start(double size) {
+    size_ = size;
+    detector_ = make_detector();
+  }
+  // One step of the test: true when it has ended.
+  bool advance(StageContext& c, double force, double travel, bool loaded) {
+    const bool failed = detector_.update(force, travel, loaded, travel - travel_);
+    travel_ = travel;
+    if (failed)
+      return finish(
+          c, fmt::format("failure: {} fell to {:g} of its peak", words_.force, end_fraction_));
+    if (travel >= max_strain_ * size_) {
+      c.warnings.push_back(fmt::format(
+          "{}: {} {:g} of the {} without a failure (the {} did not fall to {:g} of its peak); "
+          "the strength reported is the highest {}",
+          words_.test, words_.travelled, max_strain_, size_word(), words_.force, end_fraction_,
+          words_.force));
+      return finish(c, "max_strain");
+    }
+    return false;
+  }
+  const FailureDetector& detector() const { return detector_; }
+  double size() const { return size_; }
+
+  virtual void stop(StageContext& c) = 0; // the loading walls come to rest
+  virtual const char* size_word() const = 0;
+  virtual void save_own(BinaryWriter&) const {}
+  virtual void load_own(BinaryReader&) {}
+
+private:
+  FailureDetector make_detector() const {
+    return FailureDetector(smoothing_ * size_, arming_ * size_, end_fraction_);
+  }
+  bool finish(StageContext& c, std::string why) {
+    ended_by_ = std::move(why);
+    stop(c);
+    return true;
+  }
+
+  double end_fraction_, max_strain_, smoothing_, arming_;
+  Words words_;
+  double size_ = 0.0, travel_ = 0.0;
+  FailureDetector detector_;
+  std::string ended_by_;
+};
+
 // diametral: the Brazilian test of the ejected compact, lying on its flat face. Two platens
 // (planes normal to x) start just clear of it and close at a constant speed each; the force is the
 // mean of the two platens'. Failure (FailureDetector): the force, smoothed over a closure of
 // 0.04 % of D, has fallen to end_fraction of its peak, once the platens closed 1 % of D past
 // first contact. Tensile strength sigma_t = 2 F_peak / (pi D t).
-class Diametral final : public Stage {
+class Diametral final : public StrengthTest {
 public:
-  explicit Diametral(const io::DiametralStage& s) : spec_(s) {}
+  explicit Diametral(const io::DiametralStage& s)
+      : StrengthTest(s.end_fraction, s.max_strain, 4e-4, 0.01,
+                     {"diametral test", "the platens closed", "force"}),
+        spec_(s) {}
   void begin(StageContext& c) override {
     const auto& p = c.world.particles;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -448,9 +806,8 @@ public:
       lo = std::min(lo, p.x[i].x - p.radius[i]);
       hi = std::max(hi, p.x[i].x + p.radius[i]);
     }
-    diameter_ = hi - lo;
     thickness_ = analysis::bed_top(p) - lower(c).point.z;
-    const double gap = 0.01 * diameter_;
+    const double gap = 0.01 * (hi - lo);
     const double at[2] = {lo - gap, hi + gap};
     for (int side = 0; side < 2; ++side) {
       engine::Wall& w = platen(c, side);
@@ -461,144 +818,93 @@ public:
     hold_wall_here(lower(c), c.world.time());
     hold_wall_here(upper(c), c.world.time());
     start_gap_ = at[1] - at[0];
-    detector_ = FailureDetector(4e-4 * diameter_, 0.01 * diameter_, spec_.end_fraction);
+    start(hi - lo);
   }
   bool done(StageContext& c) override {
     const double force = 0.5 * (platen(c, 1).force.x - platen(c, 0).force.x); // both push outwards
     const double closed = start_gap_ - (platen(c, 1).point.x - platen(c, 0).point.x);
     const bool touching = platen(c, 0).contacts > 0 || platen(c, 1).contacts > 0;
-    const bool failed = detector_.update(force, closed, touching, closed - closed_);
-    closed_ = closed;
-    if (failed)
-      return finish(c, fmt::format("failure: force fell to {:g} of its peak", spec_.end_fraction));
-    if (closed >= spec_.max_strain * diameter_) {
-      c.warnings.push_back(fmt::format(
-          "diametral test: the platens closed {:g} of the diameter without a failure (the force "
-          "did not fall to {:g} of its peak); the strength reported is the highest force",
-          spec_.max_strain, spec_.end_fraction));
-      return finish(c, "max_strain");
-    }
-    return false;
+    return advance(c, force, closed, touching);
   }
-  double progress(const StageContext&) const override {
-    return closed_ / (spec_.max_strain * diameter_);
-  }
-  std::string ended_by() const override { return ended_by_; }
   std::vector<StageResult> results(const StageContext&) const override {
-    const double peak = detector_.peak();
+    const double peak = detector().peak(), diameter = size();
     return {{"peak_force_N", peak},
-            {"tensile_strength_Pa", 2.0 * peak / (M_PI * diameter_ * thickness_)},
-            {"diameter_m", diameter_},
+            {"tensile_strength_Pa", 2.0 * peak / (M_PI * diameter * thickness_)},
+            {"diameter_m", diameter},
             {"thickness_m", thickness_},
-            {"strain_at_peak", detector_.closure_to_peak() / diameter_}};
-  }
-  void save(BinaryWriter& out) const override {
-    out.put(diameter_), out.put(thickness_), out.put(start_gap_), out.put(closed_);
-    detector_.save(out);
-    out.put_string(ended_by_);
-  }
-  void load(BinaryReader& in) override {
-    in.get(diameter_), in.get(thickness_), in.get(start_gap_), in.get(closed_);
-    detector_ = FailureDetector(4e-4 * diameter_, 0.01 * diameter_, spec_.end_fraction);
-    detector_.load(in);
-    ended_by_ = in.get_string();
+            {"strain_at_peak", detector().closure_to_peak() / diameter}};
   }
 
 private:
   static engine::Wall& platen(StageContext& c, int side) {
     return c.world.walls[c.die.platens[side]];
   }
-  bool finish(StageContext& c, std::string why) {
-    ended_by_ = std::move(why);
+  void stop(StageContext& c) override {
     for (int side = 0; side < 2; ++side) hold_wall_here(platen(c, side), c.world.time());
-    return true;
   }
+  const char* size_word() const override { return "diameter"; }
+  void save_own(BinaryWriter& out) const override { out.put(thickness_), out.put(start_gap_); }
+  void load_own(BinaryReader& in) override { in.get(thickness_), in.get(start_gap_); }
+
   io::DiametralStage spec_;
-  double diameter_ = 0.0, thickness_ = 0.0, start_gap_ = 0.0, closed_ = 0.0;
-  FailureDetector detector_;
-  std::string ended_by_;
+  double thickness_ = 0.0, start_gap_ = 0.0;
 };
 
 // unconfined: the uniaxial unconfined compression of a consolidated column (seed 003's flow
 // function): the die wall is taken away, and the upper punch, started just above the column,
 // presses it at a constant speed until it fails. Failure (FailureDetector): the punch force,
-// smoothed over a closure of 0.02 % of the column's height H, has fallen to end_fraction of its
-// peak, once the punch closed 1 % of H past first contact. Unconfined yield strength
+// smoothed over a closure of 0.5 % of the column's height H, has fallen to end_fraction of its
+// peak, once the punch closed 3 % of H past first contact. Unconfined yield strength
 // sigma_c = F_peak / (pi R^2), against the consolidation stress sigma_1, the highest punch
 // pressure before the test.
-class Unconfined final : public Stage {
+class Unconfined final : public StrengthTest {
 public:
-  explicit Unconfined(const io::UnconfinedStage& s) : spec_(s) {}
+  explicit Unconfined(const io::UnconfinedStage& s)
+      : StrengthTest(s.end_fraction, s.max_strain, 5e-3, 0.03,
+                     {"unconfined compression", "the punch closed", "force"}),
+        spec_(s) {}
   void begin(StageContext& c) override {
     c.world.walls[c.die.die].active = false;
     lower(c).disc_radius = 0.0; // the column may bulge beyond the die's radius
-    height_ = analysis::bed_top(c.world.particles) - lower(c).point.z;
+    const double height = analysis::bed_top(c.world.particles) - lower(c).point.z;
     engine::Wall& punch = upper(c);
-    const double start = analysis::bed_top(c.world.particles) + 0.01 * height_;
-    if (punch.point.z > start) punch.point.z = start;
+    const double start_at = analysis::bed_top(c.world.particles) + 0.01 * height;
+    if (punch.point.z > start_at) punch.point.z = start_at;
     start_z_ = punch.point.z;
     punch.disc_radius = 0.0; // a platen wider than the bulging column
     punch.set_motion(moving_at(-spec_.velocity), c.world.time());
     hold_wall_here(lower(c), c.world.time());
     consolidation_ = c.peak_pressure;
-    density_ = analysis::solid_volume(c.world.particles) / (c.die.punch_area() * height_);
-    detector_ = FailureDetector(5e-3 * height_, 0.03 * height_, spec_.end_fraction);
+    density_ = analysis::solid_volume(c.world.particles) / (c.die.punch_area() * height);
+    start(height);
   }
   bool done(StageContext& c) override {
     const engine::Wall& punch = upper(c);
-    const double closed = start_z_ - punch.point.z;
-    const bool failed =
-        detector_.update(punch.force.z, closed, punch.contacts > 0, closed - closed_);
-    closed_ = closed;
-    if (failed)
-      return finish(c, fmt::format("failure: force fell to {:g} of its peak", spec_.end_fraction));
-    if (closed >= spec_.max_strain * height_) {
-      c.warnings.push_back(fmt::format(
-          "unconfined compression: the punch closed {:g} of the column's height without a "
-          "failure (the force did not fall to {:g} of its peak); the strength reported is the "
-          "highest force",
-          spec_.max_strain, spec_.end_fraction));
-      return finish(c, "max_strain");
-    }
-    return false;
+    return advance(c, punch.force.z, start_z_ - punch.point.z, punch.contacts > 0);
   }
-  double progress(const StageContext&) const override {
-    return closed_ / (spec_.max_strain * height_);
-  }
-  std::string ended_by() const override { return ended_by_; }
   std::vector<StageResult> results(const StageContext& c) const override {
-    const double strength = detector_.peak() / c.die.punch_area();
-    return {{"peak_force_N", detector_.peak()},
+    const double strength = detector().peak() / c.die.punch_area();
+    return {{"peak_force_N", detector().peak()},
             {"unconfined_yield_strength_Pa", strength},
             {"consolidation_stress_Pa", consolidation_},
             {"flowability_ffc", strength > 0 ? consolidation_ / strength : 0.0},
-            {"column_height_m", height_},
+            {"column_height_m", size()},
             {"column_relative_density", density_},
-            {"strain_at_peak", detector_.closure_to_peak() / height_}};
-  }
-  void save(BinaryWriter& out) const override {
-    out.put(height_), out.put(start_z_), out.put(closed_), out.put(consolidation_),
-        out.put(density_);
-    detector_.save(out);
-    out.put_string(ended_by_);
-  }
-  void load(BinaryReader& in) override {
-    in.get(height_), in.get(start_z_), in.get(closed_), in.get(consolidation_), in.get(density_);
-    detector_ = FailureDetector(5e-3 * height_, 0.03 * height_, spec_.end_fraction);
-    detector_.load(in);
-    ended_by_ = in.get_string();
+            {"strain_at_peak", detector().closure_to_peak() / size()}};
   }
 
 private:
-  bool finish(StageContext& c, std::string why) {
-    ended_by_ = std::move(why);
-    hold_wall_here(upper(c), c.world.time());
-    return true;
+  void stop(StageContext& c) override { hold_wall_here(upper(c), c.world.time()); }
+  const char* size_word() const override { return "column's height"; }
+  void save_own(BinaryWriter& out) const override {
+    out.put(start_z_), out.put(consolidation_), out.put(density_);
   }
+  void load_own(BinaryReader& in) override {
+    in.get(start_z_), in.get(consolidation_), in.get(density_);
+  }
+
   io::UnconfinedStage spec_;
-  double height_ = 0.0, start_z_ = 0.0, closed_ = 0.0, consolidation_ = 0.0, density_ = 0.0;
-  FailureDetector detector_;
-  std::string ended_by_;
+  double start_z_ = 0.0, consolidation_ = 0.0, density_ = 0.0;
 };
 
 // tensile: the axial tensile test of the compact in the die (seed 001). The particles touching
@@ -608,11 +914,14 @@ private:
 // unloads, then pulls). Failure (FailureDetector): the pull, smoothed over an opening of
 // 0.02 % of the height H, has fallen to end_fraction of its peak, looked for once the punch has
 // opened 1 % of H past the first pull. Tensile strength F_peak / (pi R^2).
-class Tensile final : public Stage {
+class Tensile final : public StrengthTest {
 public:
-  explicit Tensile(const io::TensileStage& s) : spec_(s) {}
+  explicit Tensile(const io::TensileStage& s)
+      : StrengthTest(s.end_fraction, s.max_strain, 2e-4, 0.01,
+                     {"tensile test", "the punches opened", "pull"}),
+        spec_(s) {}
   void begin(StageContext& c) override {
-    height_ = upper(c).point.z - lower(c).point.z;
+    const double height = upper(c).point.z - lower(c).point.z;
     for (const std::size_t w : {c.die.upper, c.die.lower}) {
       std::vector<std::size_t> glued;
       const auto& p = c.world.particles;
@@ -629,61 +938,36 @@ public:
     hold_wall_here(lower(c), c.world.time());
     upper(c).set_motion(moving_at(spec_.velocity), c.world.time());
     start_z_ = upper(c).point.z;
-    detector_ = FailureDetector(2e-4 * height_, 0.01 * height_, spec_.end_fraction);
+    start(height);
   }
   bool done(StageContext& c) override {
     const double pull = -c.world.attached_force(c.die.upper).z;
-    const double opened = upper(c).point.z - start_z_;
-    const bool failed = detector_.update(pull, opened, pull > 0.0, opened - opened_);
-    opened_ = opened;
-    if (failed)
-      return finish(c, fmt::format("failure: pull fell to {:g} of its peak", spec_.end_fraction));
-    if (opened >= spec_.max_strain * height_) {
-      c.warnings.push_back(fmt::format(
-          "tensile test: the punches opened {:g} of the height without a failure (the pull did "
-          "not fall to {:g} of its peak); the strength reported is the highest pull",
-          spec_.max_strain, spec_.end_fraction));
-      return finish(c, "max_strain");
-    }
-    return false;
+    return advance(c, pull, upper(c).point.z - start_z_, pull > 0.0);
   }
-  double progress(const StageContext&) const override {
-    return opened_ / (spec_.max_strain * height_);
-  }
-  std::string ended_by() const override { return ended_by_; }
   std::vector<StageResult> results(const StageContext& c) const override {
-    return {{"peak_tensile_force_N", detector_.peak()},
-            {"tensile_strength_Pa", detector_.peak() / c.die.punch_area()},
-            {"compact_height_m", height_},
-            {"strain_at_peak", detector_.closure_to_peak() / height_},
+    return {{"peak_tensile_force_N", detector().peak()},
+            {"tensile_strength_Pa", detector().peak() / c.die.punch_area()},
+            {"compact_height_m", size()},
+            {"strain_at_peak", detector().closure_to_peak() / size()},
             {"glued_to_upper_punch", static_cast<double>(glued_[0])},
             {"glued_to_lower_punch", static_cast<double>(glued_[1])}};
   }
-  void save(BinaryWriter& out) const override {
-    out.put(height_), out.put(start_z_), out.put(opened_);
-    out.put<std::uint64_t>(glued_[0]), out.put<std::uint64_t>(glued_[1]);
-    detector_.save(out);
-    out.put_string(ended_by_);
-  }
-  void load(BinaryReader& in) override {
-    in.get(height_), in.get(start_z_), in.get(opened_);
-    glued_[0] = in.get<std::uint64_t>(), glued_[1] = in.get<std::uint64_t>();
-    detector_ = FailureDetector(2e-4 * height_, 0.01 * height_, spec_.end_fraction);
-    detector_.load(in);
-    ended_by_ = in.get_string();
-  }
 
 private:
-  bool finish(StageContext& c, std::string why) {
-    ended_by_ = std::move(why);
-    hold_wall_here(upper(c), c.world.time());
-    return true;
+  void stop(StageContext& c) override { hold_wall_here(upper(c), c.world.time()); }
+  const char* size_word() const override { return "height"; }
+  void save_own(BinaryWriter& out) const override {
+    out.put(start_z_);
+    out.put<std::uint64_t>(glued_[0]), out.put<std::uint64_t>(glued_[1]);
   }
+  void load_own(BinaryReader& in) override {
+    in.get(start_z_);
+    glued_[0] = in.get<std::uint64_t>(), glued_[1] = in.get<std::uint64_t>();
+  }
+
   io::TensileStage spec_;
-  double height_ = 0.0, start_z_ = 0.0, opened_ = 0.0;
+  double start_z_ = 0.0;
   std::size_t glued_[2] = {0, 0};
-  FailureDetector detector_;
-  std::string ended_by_;
 };
 
 } // namespace
@@ -692,7 +976,10 @@ std::unique_ptr<Stage> make_stage(const io::Stage& spec) {
   return std::visit(
       [](const auto& s) -> std::unique_ptr<Stage> {
         using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, io::FillStage>) return std::make_unique<Fill>(s);
+        if constexpr (std::is_same_v<T, io::FillStage>) {
+          if (s.method == io::FillStage::Method::pour) return std::make_unique<Pour>(s);
+          return std::make_unique<Fill>(s);
+        }
         if constexpr (std::is_same_v<T, io::SettleStage>) return std::make_unique<Settle>(s);
         if constexpr (std::is_same_v<T, io::PressStage>) return std::make_unique<Press>(s);
         if constexpr (std::is_same_v<T, io::HoldStage>) return std::make_unique<Hold>(s);

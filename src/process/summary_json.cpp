@@ -74,17 +74,22 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
   o += fmt::format("  \"case\": {},\n", json_string(model.source));
   o += fmt::format("  \"particles\": {},\n  \"lost_particles\": {},\n  \"total_mass_kg\": {},\n",
                    s.particles, s.lost_particles, num(s.total_mass));
+  if (s.clumps > 0) o += fmt::format("  \"clumps\": {},\n", s.clumps);
   // The size classes as resolved (a packing file brings its own particles).
   if (model.powder.packing.empty()) {
     o += "  \"size_classes\": [";
+    // count: in the die at the end; supplied: the resolved count, when a fill to a height
+    // struck off part of it (or particles were lost).
     for (std::size_t k = 0; k < model.powder.classes.size(); ++k) {
       const auto& c = model.powder.classes[k];
+      const std::int64_t n = k < s.class_counts.size() ? s.class_counts[k] : c.count;
       o += fmt::format("{}\n    {{\"material\": {}, \"diameter_m\": {}, \"count\": {}, "
-                       "\"mass_kg\": {}}}",
+                       "\"mass_kg\": {}{}}}",
                        k ? "," : "", json_string(model.materials[c.material].name), num(c.diameter),
-                       c.count,
+                       n,
                        num(c.density * M_PI / 6.0 * c.diameter * c.diameter * c.diameter *
-                           static_cast<double>(c.count)));
+                           c.volume_factor * static_cast<double>(n)),
+                       n != c.count ? fmt::format(", \"supplied\": {}", c.count) : "");
     }
     o += "\n  ],\n";
   }

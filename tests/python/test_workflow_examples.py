@@ -2,7 +2,8 @@
 """The workflow examples, run by ctest (example.eject_diametral, example.flow_function), show the
 physics their tests stand for: the ejected compact is wholly out of the die with no particle lost
 and fails in the diametral test (a peak, then a drop); the flow function's unconfined yield
-strength rises with the consolidation stress (seed 003), each consolidation reaching its stress.
+strength rises with the consolidation stress (seed 003), each consolidation reaching its stress;
+the periodic box's punches carry the same force.
 Usage: test_workflow_examples.py OUTPUT_ROOT
 """
 import csv
@@ -51,6 +52,20 @@ for a, b in zip(rows, rows[1:]):
 for r in rows:
     print(f"flow_function: sigma_1 {r['consolidation_stress_Pa']:.4g} Pa, sigma_c "
           f"{r['unconfined_yield_strength_Pa']:.4g} Pa, ffc {r['flowability_ffc']:.3g}")
+
+# The periodic box: no die wall, so both punches carry the same force, and the bed's lateral
+# pressure (die_wall_pressure_Pa there) lies below the axial one.
+out = root / "periodic_box_lps"
+with (out / "timeseries.csv").open() as f:
+    press = [r for r in csv.DictReader(f) if r["stage"] == "press"][-1]
+upper, lower = float(press["upper_punch_pressure_Pa"]), float(press["lower_punch_pressure_Pa"])
+lateral = float(press["die_wall_pressure_Pa"])
+if not abs(lower / upper - 1.0) < 0.01:
+    problems.append(f"periodic_box_lps: lower/upper punch pressure {lower / upper:.4f}, not 1")
+if not 0.1 * upper < lateral < upper:
+    problems.append(f"periodic_box_lps: lateral pressure {lateral:.4g} Pa at {upper:.4g} Pa axial")
+print(f"periodic_box_lps: at {upper:.4g} Pa lower/upper {lower / upper:.5f}, lateral "
+      f"{lateral:.4g} Pa, relative density {float(press['relative_density']):.4f}")
 
 for p in problems:
     print("FAIL", p)

@@ -11,6 +11,7 @@
 #include "io/case_file.hpp"
 #include "process/simulation.hpp"
 #include "process/stage.hpp"
+#include "support/die_setup.hpp"
 
 using namespace tamp;
 namespace fs = std::filesystem;
@@ -113,18 +114,10 @@ TEST(DieCompaction, FullProcessObeysThePhysics) {
 
 TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
   const io::Model model = io::load_case(kCase);
-  analysis::DieWalls die;
-  engine::World world = process::build_world(model, die);
-  Rng rng(model.simulation.seed);
-  std::vector<std::string> warnings;
-  process::StageContext ctx{world, model, die, rng, 0.0, warnings};
-  for (std::size_t s = 0; s < 3; ++s) { // fill, settle, press
-    auto stage = process::make_stage(model.stages[s]);
-    ctx.stage_start = world.time();
-    stage->begin(ctx);
-    world.ensure_forces();
-    while (!stage->done(ctx)) world.step();
-  }
+  test::StageRunner r(model);
+  for (std::size_t s = 0; s < 3; ++s) r.run(s); // fill, settle, press
+  const engine::World& world = r.world;
+  const analysis::DieWalls& die = r.die;
   const engine::Wall& punch = world.walls[die.upper];
   ASSERT_GT(punch.force.z, 1.0);
   // (1) The reported total is the sum of the per-contact forces.

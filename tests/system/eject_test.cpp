@@ -16,47 +16,16 @@
 #include "support/die_setup.hpp"
 
 using namespace tamp;
+using test::replaced;
 
 namespace {
 
-std::string data(const std::string& name) {
-  return test::read_text(std::string(TAMP_TEST_DATA) + "/" + name);
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? text : text.replace(at, from.size(), to);
-}
-
 // Runs the stages of a case in order, as the runner does.
-struct StageRunner {
-  explicit StageRunner(const io::Model& m)
-      : model(m), world(process::build_world(m, die)),
-        rng(m.simulation.seed), ctx{world, model, die, rng, 0.0, warnings} {}
-
-  void run(std::size_t s) {
-    auto stage = process::make_stage(model.stages[s]);
-    ctx.stage_start = world.time();
-    stage->begin(ctx);
-    world.ensure_forces();
-    while (!stage->done(ctx)) {
-      world.step();
-    }
-  }
-
-  const io::Model& model;
-  analysis::DieWalls die;
-  engine::World world;
-  Rng rng;
-  std::vector<std::string> warnings;
-  process::StageContext ctx;
-};
 
 // Lower over upper punch force at the end of a press to 0.3 MPa, with die-wall friction mu, by
 // the upper punch (single action) or by both (double action).
 double lower_over_upper(double mu, const std::string& punch = "upper") {
-  std::string text = data("small_die.toml");
+  std::string text = test::test_data("small_die.toml");
   // The punches get their own material, so that only the die wall's friction changes.
   text = replaced(text, "[[contacts]]\npair = [\"powder\", \"steel\"]",
                   "[materials.punch]\ndensity = 7850.0\nyoungs_modulus = 2.1e11\npoisson_ratio = "
@@ -70,7 +39,7 @@ double lower_over_upper(double mu, const std::string& punch = "upper") {
   if (punch != "upper")
     text = replaced(text, "stage = \"press\"\n", "stage = \"press\"\npunch = \"" + punch + "\"\n");
   const io::Model model = io::parse_case(text, "friction.toml", "");
-  StageRunner r(model);
+  test::StageRunner r(model);
   for (std::size_t s = 0; s < 3; ++s) r.run(s); // fill, settle, press
   const double upper = r.world.walls[r.die.upper].force.z;
   const double lower = -r.world.walls[r.die.lower].force.z;
@@ -104,7 +73,8 @@ TEST(DieWallFrictionSlow, LowerPunchCarriesLessAsWallFrictionGrows) {
 // One run of the whole workflow (fill, settle, press, hold, release, eject, relax, diametral)
 // through the runner, checked in its outputs.
 TEST(EjectionSlow, CompactLeavesTheDieWholeAndFailsInADiametralTest) {
-  const io::Model model = io::parse_case(data("small_compact.toml"), "small_compact.toml", "");
+  const io::Model model =
+      io::parse_case(test::test_data("small_compact.toml"), "small_compact.toml", "");
   ASSERT_EQ(model.stages[5].name, "eject");
   process::RunOptions options;
   options.out_dir = testing::TempDir() + "/ejection";
@@ -192,7 +162,7 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
   // the adhesive (JKR) compact pulls; the same powder without adhesion (Hertz-Mindlin) holds a
   // fraction of it (the die wall's friction on the glued layers is not part of the pull).
   auto tensile = [](const std::string& law) {
-    std::string text = data("small_compact.toml");
+    std::string text = test::test_data("small_compact.toml");
     const auto from = text.find("[[process]]\nstage = \"release\"");
     text.replace(from, text.find("[output]") - from,
                  "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n\n");

@@ -65,24 +65,16 @@ TEST(MassScaling, VelocityCapBoundsEverySpeed) {
 
 TEST(MassScalingSlow, InertialNumberOfAPressIsSmallAndPositive) {
   const io::Model model = small_die("");
-  analysis::DieWalls die;
-  engine::World world = test::filled_world(model, die);
-  Rng rng(model.simulation.seed);
-  std::vector<std::string> warnings;
-  process::StageContext ctx{world, model, die, rng, 0.0, warnings};
+  test::StageRunner r(model);
+  const engine::World& world = r.world;
+  const analysis::DieWalls& die = r.die;
   analysis::Measurements m;
-  for (std::size_t s = 1; s < 3; ++s) { // settle, press
-    auto stage = process::make_stage(model.stages[s]);
-    ctx.stage_start = world.time();
-    stage->begin(ctx);
-    world.ensure_forces();
-    while (!stage->done(ctx)) {
-      world.step();
-      // Half-way up the press (the punch still moving): 50 mm/s into a ~9 mm bed of 1 mm spheres.
-      if (s == 2 && m.time == 0.0 && world.walls[die.upper].force.z / die.punch_area() > 0.15e6)
-        m = analysis::measure(world, die, analysis::solid_volume(world.particles));
-    }
-  }
+  r.run(0), r.run(1); // fill, settle
+  r.run(2, [&] {      // press
+    // Half-way up the press (the punch still moving): 50 mm/s into a ~9 mm bed of 1 mm spheres.
+    if (m.time == 0.0 && world.walls[die.upper].force.z / die.punch_area() > 0.15e6)
+      m = analysis::measure(world, die, analysis::solid_volume(world.particles));
+  });
   ASSERT_GT(m.time, 0.0);
   const double expected = 0.05 / m.bed_height * 1e-3 * std::sqrt(2500.0 / m.upper_pressure);
   EXPECT_NEAR(m.inertial_number, expected, 0.05 * expected);

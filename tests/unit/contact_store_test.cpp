@@ -45,7 +45,9 @@ TEST(ContactStore, NoHistoryIsLostAcrossRebuildsInARun) {
   p.g_eff = 2e7;
   p.beta = contact::damping_beta(0.5);
   p.friction = 100.0; // never slips
-  engine::EngineSettings s{1e-6, {0.0, 0.0, 0.0}, 2e-6};
+  engine::EngineSettings s;
+  s.dt = 1e-6;
+  s.skin = 2e-6;
   engine::World w(s, 1, {contact::ContactModel{p, 0.0}}, {0});
   const double r = 1e-4;
   for (int k = 0; k < 6; ++k) w.add_particle(k, {0.0, 0.0, k * (2 * r - 1e-7)}, r, 2500.0, 0);
