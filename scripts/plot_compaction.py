@@ -1,7 +1,12 @@
 #!/usr/bin/python3
-"""Figures of a die-compaction run: the compaction curve (punch pressure versus relative density)
-and pressures and bed height versus time. Usage: plot_compaction.py OUTDIR  (writes OUTDIR/*.png)"""
+"""Figures of a die-compaction run (`tamp plot OUTDIR` runs this): the compaction curve (punch
+pressure versus relative density), the Heckel plot with the fit of summary.json, pressures and bed
+height versus time, contacts by size class at the end of the press; for a sweep, the flow
+function. Usage: plot_compaction.py OUTDIR  (writes
+OUTDIR/*.png)"""
 import csv
+import json
+import math
 import sys
 from pathlib import Path
 
@@ -23,11 +28,110 @@ def read_series(path):
     return cols
 
 
+def heckel_plot(out, s):
+    """ln(1/(1-D)) against the upper punch pressure while pressing, with summary.json's line."""
+    idx = [k for k, st in enumerate(s["stage"]) if st == "press" and 0 < s["relative_density"][k] < 1]
+    if not idx:
+        return None
+    p = [s["upper_punch_pressure_Pa"][k] / 1e6 for k in idx]
+    y = [math.log(1.0 / (1.0 - s["relative_density"][k])) for k in idx]
+    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=120)
+    ax.plot(p, y, ".", ms=3, color="tab:blue", label="press")
+    summary = out / "summary.json"
+    fit = json.loads(summary.read_text()).get("heckel", {}) if summary.exists() else {}
+    if "K_per_Pa" in fit:
+        xs = [fit["from_Pa"] / 1e6, fit["to_Pa"] / 1e6]
+        ax.plot(xs, [fit["K_per_Pa"] * x * 1e6 + fit["A"] for x in xs], "-", color="tab:red",
+                label=f"Heckel fit: P_y = {fit['yield_pressure_Pa'] / 1e6:.4g} MPa, "
+                      f"A = {fit['A']:.3f}, R² = {fit['r2']:.4f}")
+    ax.set_xlabel("upper punch pressure P [MPa]")
+    ax.set_ylabel("ln(1 / (1 − D)) [-]")
+    ax.set_title("Heckel plot")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "heckel.png")
+    plt.close(fig)
+    return out / "heckel.png"
+
+
+def flow_function_plot(out):
+    """Unconfined yield strength against consolidation stress (seed 003), with ffc lines."""
+    path = out / "flow_function.csv"
+    if not path.exists():
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    s1 = [float(r["consolidation_stress_Pa"]) / 1e3 for r in rows]
+    sc = [float(r["unconfined_yield_strength_Pa"]) / 1e3 for r in rows]
+    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=120)
+    top = max(s1) * 1.1
+    ymax = max(max(sc) * 1.2, top / 10)
+    # Jenike's regimes, bounded by lines of constant ffc = sigma_1 / sigma_c, labelled where each
+    # leaves the axes.
+    for ffc in (1, 2, 4, 10):
+        ax.plot([0, top], [0, top / ffc], ":", color="0.6", lw=0.8)
+        x = min(top, ymax * ffc) * 0.97
+        ax.text(x, x / ffc, f"ffc = {ffc} ", fontsize=7, color="0.4", ha="right", va="bottom")
+    ax.plot(s1, sc, "o-", color="tab:blue", label="tamp (unconfined compression)")
+    ax.set_xlim(0, top)
+    ax.set_ylim(0, ymax)
+    ax.set_xlabel("consolidation stress σ₁ [kPa]")
+    ax.set_ylabel("unconfined yield strength σ_c [kPa]")
+    ax.set_title("Flow function")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "flow_function.png")
+    plt.close(fig)
+    return out / "flow_function.png"
+
+
+def size_class_plot(out):
+    """Coordination number and mean contact normal force by particle size at the end of the last
+    press (seed 002, Figs. 13-14)."""
+    path = out / "size_classes.csv"
+    if not path.exists():
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    presses = sorted({int(r["stage_index"]) for r in rows if r["stage"] == "press"})
+    if not presses:
+        return None
+    rows = [r for r in rows if int(r["stage_index"]) == presses[-1]]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), dpi=120)
+    for material in sorted({r["material"] for r in rows}):
+        mine = [r for r in rows if r["material"] == material]
+        d = [float(r["diameter_m"]) * 1e3 for r in mine]
+        a1.plot(d, [float(r["coordination"]) for r in mine], "o-", label=material)
+        a2.plot(d, [float(r["mean_normal_force_N"]) for r in mine], "o-", label=material)
+    a1.set_xlabel("particle diameter [mm]")
+    a1.set_ylabel("contacts per particle (particles only)")
+    a2.set_xlabel("particle diameter [mm]")
+    a2.set_ylabel("mean contact normal force [N]")
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle(f"By size class at the end of the press (t = {float(rows[0]['time_s']) * 1e3:.4g} ms)")
+    fig.tight_layout()
+    fig.savefig(out / "size_classes.png")
+    plt.close(fig)
+    return out / "size_classes.png"
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out = Path(sys.argv[1])
+    written = []
+    if (out / "flow_function.csv").exists():
+        written.append(flow_function_plot(out))
+    if not (out / "timeseries.csv").exists():
+        print("wrote " + ", ".join(str(w) for w in written if w))
+        return
     s = read_series(out / "timeseries.csv")
+    written.append(heckel_plot(out, s))
+    written.append(size_class_plot(out))
     stages = s["stage"]
     mpa = [p / 1e6 for p in s["upper_punch_pressure_Pa"]]
     lower_mpa = [p / 1e6 for p in s["lower_punch_pressure_Pa"]]
@@ -74,7 +178,8 @@ def main():
     fig.suptitle("Pressures and bed height")
     fig.tight_layout()
     fig.savefig(out / "pressures_vs_time.png")
-    print(f"wrote {out / 'compaction_curve.png'} and {out / 'pressures_vs_time.png'}")
+    written += [out / "compaction_curve.png", out / "pressures_vs_time.png"]
+    print("wrote " + ", ".join(str(w) for w in written if w))
 
 
 if __name__ == "__main__":

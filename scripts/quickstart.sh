@@ -5,4 +5,4 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh release
 ./build/release/tamp run examples/die_compaction.toml --force
-/usr/bin/python3 scripts/plot_compaction.py out/die_compaction
+./build/release/tamp plot out/die_compaction

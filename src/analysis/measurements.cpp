@@ -45,20 +45,73 @@ double potential_energy(const engine::World& w, double z_ref) {
   });
 }
 
-double lateral_pressure(const engine::World& world, double volume) {
-  // Love-Weber: sigma_ab = (1/V) sum over contacts of f_a l_b, f the force on j and l the branch
-  // vector from i to j (its nearest image): a repulsive contact pushes j along l, so compression
-  // comes out positive, as a pressure.
+std::vector<ClassStatistics> class_statistics(const engine::World& world) {
+  const auto& p = world.particles;
+  std::vector<ClassStatistics> out;
+  std::vector<std::size_t> class_of(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double d = 2.0 * p.radius[i];
+    std::size_t k = 0;
+    while (k < out.size() && !(out[k].diameter == d && out[k].material == p.material[i])) ++k;
+    if (k == out.size()) out.push_back({d, p.material[i]});
+    class_of[i] = k;
+    ++out[k].particles;
+  }
+  std::vector<double> force_sum(out.size(), 0.0);
+  std::vector<std::size_t> ends(out.size(), 0);
+  const auto& c = world.contacts();
+  for (std::size_t q = 0; q < c.size(); ++q) {
+    if (!c.touching[q]) continue;
+    for (const std::uint32_t i : {c.pairs[q].i, c.pairs[q].j}) {
+      const std::size_t k = class_of[i];
+      ++ends[k];
+      force_sum[k] += c.normal_force[q];
+      out[k].max_normal_force = std::max(out[k].max_normal_force, c.normal_force[q]);
+    }
+  }
+  std::vector<std::size_t> walls(out.size(), 0);
+  for (std::size_t w = 0; w < world.walls.size(); ++w)
+    for (std::size_t i = 0; i < p.size(); ++i)
+      walls[class_of[i]] += world.wall_contacts(w).touching[i];
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto n = static_cast<double>(out[k].particles);
+    out[k].coordination = static_cast<double>(ends[k]) / n;
+    out[k].wall_coordination = static_cast<double>(walls[k]) / n;
+    out[k].mean_normal_force = ends[k] > 0 ? force_sum[k] / static_cast<double>(ends[k]) : 0.0;
+  }
+  std::sort(out.begin(), out.end(), [](const ClassStatistics& a, const ClassStatistics& b) {
+    return a.diameter != b.diameter ? a.diameter < b.diameter : a.material < b.material;
+  });
+  return out;
+}
+
+BedStress bed_stress(const engine::World& world, double volume) {
+  BedStress s;
+  if (!(volume > 0)) return s;
+  double t[3][3] = {};
+  auto add = [&](const Vec3& f, const Vec3& l) {
+    const double fv[3] = {f.x, f.y, f.z}, lv[3] = {l.x, l.y, l.z};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) t[a][b] += fv[a] * lv[b];
+  };
   const auto& c = world.contacts();
   const auto& p = world.particles;
-  double xx = 0.0, yy = 0.0;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (!c.touching[k]) continue;
-    const Vec3 l = world.settings().periodic.image(p.x[c.pairs[k].j] - p.x[c.pairs[k].i]);
-    xx += c.force_on_j[k].x * l.x;
-    yy += c.force_on_j[k].y * l.y;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (c.touching[k])
+      add(c.force_on_j[k], world.settings().periodic.image(p.x[c.pairs[k].j] - p.x[c.pairs[k].i]));
+  for (std::size_t w = 0; w < world.walls.size(); ++w) {
+    const auto& wc = world.wall_contacts(w);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!wc.touching[i]) continue;
+      const engine::WallGap g = engine::wall_gap(world.walls[w], p.x[i], p.radius[i]);
+      add(wc.force_on_wall[i], (p.radius[i] - 0.5 * g.overlap) * g.normal);
+    }
   }
-  return volume > 0 ? 0.5 * (xx + yy) / volume : 0.0;
+  s.xx = t[0][0] / volume, s.yy = t[1][1] / volume, s.zz = t[2][2] / volume;
+  s.xy = 0.5 * (t[0][1] + t[1][0]) / volume;
+  s.xz = 0.5 * (t[0][2] + t[2][0]) / volume;
+  s.yz = 0.5 * (t[1][2] + t[2][1]) / volume;
+  return s;
 }
 
 Measurements measure(const engine::World& world, const DieWalls& die, double solid) {
@@ -77,8 +130,9 @@ Measurements measure(const engine::World& world, const DieWalls& die, double sol
   if (n > 0) {
     m.bed_height = std::max(0.0, bed_top(world.particles) - m.lower_z);
     if (m.bed_height > 0) m.relative_density = solid / (area * m.bed_height);
+    if (m.bed_height > 0) m.stress = bed_stress(world, area * m.bed_height);
     if (m.bed_height > 0 && die.box_area > 0.0)
-      m.wall_pressure = lateral_pressure(world, area * m.bed_height);
+      m.wall_pressure = 0.5 * (m.stress.xx + m.stress.yy); // the periodic box's lateral pressure
     else if (m.bed_height > 0)
       m.wall_pressure = walls[die.die].normal_force_sum /
                         (2.0 * 3.14159265358979323846 * die.radius * m.bed_height);

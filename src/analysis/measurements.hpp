@@ -1,7 +1,10 @@
 #pragma once
 // What a compaction user reads off a die at one instant: punch positions, forces and pressures,
 // the radial die-wall pressure, bed height and relative density, energies and contact counts.
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "engine/world.hpp"
 
@@ -20,9 +23,36 @@ struct DieWalls {
   }
 };
 
-// The mean lateral (x and y) compressive stress of the bed from its particle contacts (the
-// Love-Weber stress over `volume`): a periodic box's counterpart of the die-wall pressure [Pa].
-double lateral_pressure(const engine::World& world, double volume);
+// The stress of the bed (Love-Weber): sigma_ab = (1/V) [sum over particle contacts of f_a l_b (f
+// the force on j, l the branch vector from i to j, its nearest image) + sum over wall contacts of
+// F_a c_b (F the force on the wall, c from the particle's centre to the contact point)],
+// symmetrised; compression positive, as a pressure [Pa].
+struct BedStress {
+  double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
+  double mean() const noexcept { return (xx + yy + zz) / 3.0; }
+  // sqrt(3/2 s:s), s the deviator: the von Mises equivalent of the shear stress.
+  double von_mises() const noexcept {
+    const double m = mean();
+    const double s2 = (xx - m) * (xx - m) + (yy - m) * (yy - m) + (zz - m) * (zz - m) +
+                      2.0 * (xy * xy + xz * xz + yz * yz);
+    return std::sqrt(1.5 * s2);
+  }
+};
+BedStress bed_stress(const engine::World& world, double volume);
+
+// Contacts by size class (seed 002, Figs. 13-14): the particles grouped by diameter and
+// material (a clump's spheres by their own size), each group's mean number of particle and wall
+// contacts and the normal forces of its particle contacts.
+struct ClassStatistics {
+  double diameter = 0.0; // [m]
+  std::uint16_t material = 0;
+  std::size_t particles = 0;
+  double coordination = 0.0;      // particle-particle contacts per particle
+  double wall_coordination = 0.0; // wall contacts per particle
+  double mean_normal_force = 0.0; // over the class's particle contacts [N]
+  double max_normal_force = 0.0;  // [N]
+};
+std::vector<ClassStatistics> class_statistics(const engine::World& world);
 
 struct Measurements {
   double time = 0.0;
@@ -31,7 +61,7 @@ struct Measurements {
          lower_force = 0.0; // compressive force on each punch [N], >= 0 when pressed
   double upper_pressure = 0.0, lower_pressure = 0.0, mean_pressure = 0.0; // [Pa]
   double wall_pressure = 0.0;      // mean radial pressure on the die wall over the bed height, or
-                                   // a periodic box's lateral_pressure [Pa]
+                                   // a periodic box's lateral pressure, (sxx + syy) / 2 [Pa]
   double bed_height = 0.0;         // top of the highest particle above the lower punch [m]
   double relative_density = 0.0;   // solid volume / (die area x bed height) [-]
   double kinetic_energy = 0.0;     // translational + rotational [J]
@@ -43,6 +73,7 @@ struct Measurements {
   double inertial_number = 0.0;    // of the compression between the punches [-]
   std::size_t velocity_capped = 0; // particles slowed to the velocity cap in the last step
   double tensile_force = 0.0;      // tensile test: the pull of the bed on the upper glued layer [N]
+  BedStress stress;                // of the bed over the punch area times its height
   // Kinetic energy over the work the punches have done on the bed so far (set by the runner): a
   // quasi-static compaction keeps it small.
   double kinetic_to_punch_work = 0.0;

@@ -93,6 +93,12 @@ int main(int argc, char** argv) {
   lab->add_option("--out", lab_out, "CSV file (one row per step)")->required();
   lab->add_option("--plot", lab_plot, "also draw the force-overlap curve to this PNG");
 
+  std::string plot_dir;
+  auto* plot = app.add_subcommand(
+      "plot", "draw a run's figures (compaction curve, Heckel plot, pressures and bed height "
+              "versus time, flow function) as PNG files into its output directory");
+  plot->add_option("outdir", plot_dir, "the run's output directory")->required();
+
   tamp::cli::BenchOptions bench_opts;
   auto* bench =
       app.add_subcommand("bench", "the reference die-compaction benchmark of shared/peers");
@@ -143,6 +149,17 @@ int main(int argc, char** argv) {
                         lab_out, lab_plot);
         if (std::system(cmd.c_str()) != 0) throw tamp::RunError("the plot script failed: " + cmd);
       }
+      return 0;
+    }
+    if (*plot) {
+      if (!std::filesystem::exists(std::filesystem::path(plot_dir) / "timeseries.csv") &&
+          !std::filesystem::exists(std::filesystem::path(plot_dir) / "sweep.csv"))
+        throw tamp::RunError(fmt::format("'{}' holds no timeseries.csv or sweep.csv: give the "
+                                         "output directory of a run",
+                                         plot_dir));
+      const std::string cmd = fmt::format("/usr/bin/python3 '{}/scripts/plot_compaction.py' '{}'",
+                                          TAMP_SOURCE_DIR, plot_dir);
+      if (std::system(cmd.c_str()) != 0) throw tamp::RunError("the plot script failed: " + cmd);
       return 0;
     }
     if (*bench) {

@@ -88,6 +88,7 @@ public:
     const toml::table* output = top.table("output", Need::optional);
     const toml::table* lab = top.table("contact_test", Need::optional);
     const toml::table* sweep = top.table("sweep", Need::optional);
+    const toml::table* analysis = top.table("analysis", Need::optional);
     top.finish();
 
     if (mats) parse_materials(*mats);
@@ -96,6 +97,7 @@ public:
     if (contacts) parse_contacts(*contacts, top.line_of("contacts"));
     if (process) parse_process(*process, top.line_of("process"));
     parse_output(output);
+    if (analysis) parse_analysis(*analysis);
     parse_simulation(sim); // the time-step check needs the powder and the laws
     resolve_stop_deceleration();
     check_pour_gravity();
@@ -1402,6 +1404,35 @@ private:
                               height, f.packing_fraction, top));
   }
 
+  // [analysis] heckel_range / kawakita_range = [from, to]: fractions of the loading's peak
+  // pressure.
+  void parse_analysis(const toml::table& t) {
+    TableReader r(t, "analysis", file_, diag_);
+    auto range = [&](const char* key, double& from, double& to) {
+      const toml::array* a = r.array(key, Need::optional);
+      if (!a) return;
+      double v[2] = {from, to};
+      bool ok = a->size() == 2;
+      for (std::size_t k = 0; ok && k < 2; ++k) {
+        std::string err;
+        const auto q = node_quantity((*a)[k], Dimension::dimensionless, err);
+        if (q)
+          v[k] = *q;
+        else
+          ok = false;
+      }
+      if (!ok || !(0.0 <= v[0] && v[0] < v[1] && v[1] <= 1.0)) {
+        r.error(key,
+                "expected [from, to]: fractions of the peak pressure with 0 <= from < to <= 1");
+        return;
+      }
+      from = v[0], to = v[1];
+    };
+    range("heckel_range", model_.analysis.heckel_from, model_.analysis.heckel_to);
+    range("kawakita_range", model_.analysis.kawakita_from, model_.analysis.kawakita_to);
+    r.finish();
+  }
+
   // [sweep] parameter = "process[N].KEY", values = [...] in KEY's unit.
   void parse_sweep(const toml::table& t) {
     TableReader r(t, "sweep", file_, diag_);
@@ -2040,6 +2071,10 @@ std::string describe(const Model& m) {
       o += fmt::format("{}{:g}", k ? ", " : "", m.sweep->values[k]);
     o += "]\n\n";
   }
+  o += fmt::format("[analysis]  # fractions of the loading's peak pressure\nheckel_range = [{:g}, "
+                   "{:g}]\nkawakita_range = [{:g}, {:g}]\n\n",
+                   m.analysis.heckel_from, m.analysis.heckel_to, m.analysis.kawakita_from,
+                   m.analysis.kawakita_to);
   o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n"
                    "checkpoint_every = {:g}\ncheckpoint_wall_interval = {:g}\n",
                    m.output.dir, m.output.every, m.output.snapshot_every, m.output.checkpoint_every,

@@ -231,6 +231,13 @@ struct Sweep {
   int line = 0;
 };
 
+// [analysis]: the pressure ranges (fractions of the peak pressure of the loading) over which the
+// compaction equations are fitted.
+struct Analysis {
+  double heckel_from = 0.2, heckel_to = 1.0;
+  double kawakita_from = 0.02, kawakita_to = 1.0;
+};
+
 struct Model {
   std::string source;                // the case file
   std::uint64_t source_hash = 0;     // of the case file's text: a checkpoint belongs to one case
@@ -244,6 +251,7 @@ struct Model {
   Die die;
   std::vector<Stage> stages;
   Output output;
+  Analysis analysis;
   std::optional<ContactTest> contact_test;
   std::optional<Sweep> sweep;
 };

@@ -16,7 +16,9 @@
 #include <sstream>
 
 #include "core/diagnostics.hpp"
+#include "io/class_statistics_writer.hpp"
 #include "io/progress.hpp"
+#include "io/timeseries_reader.hpp"
 #include "io/timeseries_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "process/stage.hpp"
@@ -261,6 +263,13 @@ private:
         in.get(res.value);
         r.results.push_back(res);
       }
+      r.classes.resize(in.get<std::uint64_t>());
+      for (auto& c : r.classes) {
+        in.get(c.diameter), in.get(c.material);
+        c.particles = in.get<std::uint64_t>();
+        in.get(c.coordination), in.get(c.wall_coordination), in.get(c.mean_normal_force);
+        in.get(c.max_normal_force);
+      }
       summary_.stages.push_back(r);
     }
     const auto n_warnings = in.get<std::uint64_t>();
@@ -309,6 +318,13 @@ private:
       for (const auto& res : r.results) {
         out.put_string(res.name);
         out.put(res.value);
+      }
+      out.put<std::uint64_t>(r.classes.size());
+      for (const auto& c : r.classes) {
+        out.put(c.diameter), out.put(c.material);
+        out.put<std::uint64_t>(c.particles);
+        out.put(c.coordination), out.put(c.wall_coordination), out.put(c.mean_normal_force);
+        out.put(c.max_normal_force);
       }
     }
     out.put<std::uint64_t>(summary_.warnings.size());
@@ -431,7 +447,8 @@ private:
       progress_.end_stage(world_.time());
       const io::Stage& spec = model_.stages[stage_index_];
       summary_.stages.push_back({spec.name, stage_->ended_by(), ctx_.stage_start, world_.time(),
-                                 world_.steps() - stage_steps_before_, stage_->results(ctx_)});
+                                 world_.steps() - stage_steps_before_, stage_->results(ctx_),
+                                 analysis::class_statistics(world_)});
       if (spec.name == "release") summary_.released_bed_height = last_.bed_height;
       if (spec.name == "press" || spec.name == "hold")
         ctx_.loaded_compact_radius = analysis::compact_radius(world_.particles);
@@ -502,9 +519,28 @@ private:
       summary_.axial_elastic_recovery =
           (summary_.released_bed_height.value_or(last_.bed_height) - min_gap_) / min_gap_;
     }
+    fit_compaction_equations();
     write_summary((out_ / "summary.json").string(), model_, summary_);
+    std::vector<io::StageClasses> classes;
+    for (const auto& st : summary_.stages) classes.push_back({st.name, st.end, st.classes});
+    std::vector<std::string> names;
+    for (const auto& m : model_.materials) names.push_back(m.name);
+    io::write_class_statistics((out_ / "size_classes.csv").string(), classes, names);
     // A finished run needs no checkpoint; a stale one would resume into a finished run.
     fs::remove(out_ / "checkpoint.bin");
+  }
+
+  // Heckel and Kawakita over the loading curve, read back from the time series (the whole run's,
+  // a resumed one included).
+  void fit_compaction_equations() {
+    const io::LoadingCurve curve = io::read_loading_curve((out_ / "timeseries.csv").string());
+    if (curve.points.empty()) return;
+    const auto& a = model_.analysis;
+    summary_.pressed = true;
+    summary_.heckel =
+        analysis::fit_heckel(curve.points, a.heckel_from, a.heckel_to, summary_.heckel_error);
+    summary_.kawakita = analysis::fit_kawakita(curve.points, curve.initial_height, a.kawakita_from,
+                                               a.kawakita_to, summary_.kawakita_error);
   }
 
   const io::Model& model_;

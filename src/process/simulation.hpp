@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/compaction_fits.hpp"
 #include "analysis/measurements.hpp"
 #include "engine/world.hpp"
 #include "io/model.hpp"
@@ -26,6 +27,7 @@ struct StageRecord {
   double start = 0.0, end = 0.0;
   std::int64_t steps = 0;
   std::vector<StageResult> results; // what the stage measured (ejection force, strength, ...)
+  std::vector<analysis::ClassStatistics> classes; // contacts by size class at the stage's end
 };
 
 struct RunSummary {
@@ -47,6 +49,12 @@ struct RunSummary {
   std::optional<double> released_bed_height;
   std::vector<StageRecord> stages;
   std::vector<std::string> warnings;
+  // The compaction equations fitted to the loading (when the run pressed); an error says why a
+  // fit could not be made.
+  bool pressed = false;
+  analysis::HeckelFit heckel;
+  analysis::KawakitaFit kawakita;
+  std::string heckel_error, kawakita_error;
 };
 
 // The die and punches as walls, and the laws, from the case. Particles come from the fill stage or

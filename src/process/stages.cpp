@@ -64,8 +64,8 @@ std::vector<powder::ParticleSpec> shuffled_particles(const io::Model& m, Rng& rn
 }
 
 // What a fill reports: the bed it made.
-std::vector<StageResult> fill_results(const StageContext& c, std::size_t struck_off,
-                                      std::size_t unsettled) {
+std::vector<StageResult> fill_results(const StageContext& c, const io::FillStage& spec,
+                                      std::size_t struck_off, std::size_t unsettled) {
   const auto& p = c.world.particles;
   const double floor = c.world.walls[c.die.lower].point.z;
   double top = floor, mass = 0.0;
@@ -76,12 +76,14 @@ std::vector<StageResult> fill_results(const StageContext& c, std::size_t struck_
   const double height = top - floor;
   const double fraction =
       height > 0 ? analysis::solid_volume(p) / (c.die.punch_area() * height) : 0.0;
-  return {{"particles", static_cast<double>(p.size())},
-          {"mass_kg", mass},
-          {"bed_height_m", height},
-          {"solid_fraction", fraction},
-          {"struck_off_particles", static_cast<double>(struck_off)},
-          {"unsettled_particles", static_cast<double>(unsettled)}};
+  std::vector<StageResult> out = {{"particles", static_cast<double>(p.size())},
+                                  {"mass_kg", mass},
+                                  {"bed_height_m", height},
+                                  {"solid_fraction", fraction}};
+  if (spec.height) out.push_back({"struck_off_particles", static_cast<double>(struck_off)});
+  if (spec.method == io::FillStage::Method::ballistic)
+    out.push_back({"unsettled_particles", static_cast<double>(unsettled)});
+  return out;
 }
 
 // Strikes off the powder above the fill height (the centres above it), as the fill shoe's edge
@@ -182,7 +184,7 @@ public:
     return spec_.height ? "filled to the height and struck off" : "all particles inserted";
   }
   std::vector<StageResult> results(const StageContext& c) const override {
-    return fill_results(c, struck_off_, unsettled_);
+    return fill_results(c, spec_, struck_off_, unsettled_);
   }
 
 private:
@@ -277,7 +279,7 @@ public:
   }
   std::string ended_by() const override { return ended_by_; }
   std::vector<StageResult> results(const StageContext& c) const override {
-    return fill_results(c, struck_off_, 0);
+    return fill_results(c, spec_, struck_off_, 0);
   }
   void save(BinaryWriter& out) const override {
     out.put<std::uint64_t>(pending_.size());

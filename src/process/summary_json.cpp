@@ -103,6 +103,27 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
   o += fmt::format("  \"min_bed_height_m\": {},\n  \"final_bed_height_m\": {},\n",
                    num(s.min_bed_height), num(s.final_bed_height));
   o += fmt::format("  \"axial_elastic_recovery\": {},\n", num(s.axial_elastic_recovery));
+  if (s.pressed) {
+    // The compaction equations over the loading curve (docs/case-file.md, [analysis]).
+    auto line = [](const analysis::LineFit& f) {
+      return fmt::format("\"r2\": {}, \"points\": {}, \"from_Pa\": {}, \"to_Pa\": {}", num(f.r2),
+                         f.points, num(f.from), num(f.to));
+    };
+    const std::string heckel =
+        s.heckel_error.empty()
+            ? fmt::format("{{\"K_per_Pa\": {}, \"A\": {}, \"yield_pressure_Pa\": {}, {}}}",
+                          num(s.heckel.line.slope), num(s.heckel.line.intercept),
+                          num(s.heckel.yield_pressure()), line(s.heckel.line))
+            : fmt::format("{{\"error\": {}}}", json_string(s.heckel_error));
+    const std::string kawakita =
+        s.kawakita_error.empty()
+            ? fmt::format("{{\"a\": {}, \"b_per_Pa\": {}, \"one_over_b_Pa\": {}, {}}}",
+                          num(s.kawakita.a()), num(s.kawakita.b()),
+                          num(s.kawakita.b() > 0 ? 1.0 / s.kawakita.b() : 0.0),
+                          line(s.kawakita.line))
+            : fmt::format("{{\"error\": {}}}", json_string(s.kawakita_error));
+    o += fmt::format("  \"heckel\": {},\n  \"kawakita\": {},\n", heckel, kawakita);
+  }
   o += "  \"stages\": [\n";
   for (std::size_t k = 0; k < s.stages.size(); ++k) {
     const auto& st = s.stages[k];
@@ -110,10 +131,21 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
     for (std::size_t j = 0; j < st.results.size(); ++j)
       results += fmt::format("{}{}: {}", j ? ", " : "", json_string(st.results[j].name),
                              num(st.results[j].value));
-    o += fmt::format("    {{\"stage\": {}, \"start_s\": {}, \"end_s\": {}, \"steps\": {}, "
-                     "\"ended_by\": {}, \"results\": {{{}}}}}{}\n",
-                     json_string(st.name), num(st.start), num(st.end), st.steps,
-                     json_string(st.ended_by), results, k + 1 < s.stages.size() ? "," : "");
+    std::string classes;
+    for (std::size_t j = 0; j < st.classes.size(); ++j) {
+      const auto& c = st.classes[j];
+      classes += fmt::format(
+          "{}{{\"diameter_m\": {}, \"material\": {}, \"particles\": {}, \"coordination\": {}, "
+          "\"wall_coordination\": {}, \"mean_normal_force_N\": {}, \"max_normal_force_N\": {}}}",
+          j ? ", " : "", num(c.diameter), json_string(model.materials[c.material].name),
+          c.particles, num(c.coordination), num(c.wall_coordination), num(c.mean_normal_force),
+          num(c.max_normal_force));
+    }
+    o +=
+        fmt::format("    {{\"stage\": {}, \"start_s\": {}, \"end_s\": {}, \"steps\": {}, "
+                    "\"ended_by\": {}, \"results\": {{{}}},\n      \"size_classes\": [{}]}}{}\n",
+                    json_string(st.name), num(st.start), num(st.end), st.steps,
+                    json_string(st.ended_by), results, classes, k + 1 < s.stages.size() ? "," : "");
   }
   o += "  ],\n  \"contact_laws\": [\n";
   for (std::size_t k = 0; k < model.pairs.size(); ++k) {

@@ -44,7 +44,8 @@ with open(out / "timeseries.csv", newline="") as f:
     rows = list(csv.DictReader(f))
 for col in ("time_s", "stage", "upper_punch_z_m", "upper_punch_force_N", "lower_punch_force_N",
             "mean_punch_pressure_Pa", "die_wall_pressure_Pa", "bed_height_m", "relative_density",
-            "kinetic_energy_J", "particle_contacts", "coordination_number"):
+            "kinetic_energy_J", "particle_contacts", "coordination_number", "stress_xx_Pa",
+            "stress_zz_Pa", "stress_mean_Pa", "stress_von_mises_Pa"):
     check(col in rows[0], f"timeseries.csv lacks {col}")
 check({r["stage"] for r in rows} == {"fill", "settle", "press", "hold", "release"}, "stages in series")
 # The quasi-static indicators of the press: a small inertial number and kinetic energy against
@@ -78,12 +79,30 @@ for ds in datasets:
     b = poly.GetBounds()
     check(max(abs(b[0]), abs(b[1]), abs(b[2]), abs(b[3])) < 3.5e-3, f"{path.name}: bounds {b}")
 
-plot = subprocess.run(["/usr/bin/python3", str(root / "scripts" / "plot_compaction.py"), str(out)],
-                      capture_output=True, text=True)
-check(plot.returncode == 0, f"plot script failed: {plot.stderr}")
-for png in ("compaction_curve.png", "pressures_vs_time.png"):
+plot = subprocess.run([tamp, "plot", str(out)], capture_output=True, text=True, timeout=300)
+check(plot.returncode == 0, f"tamp plot failed: {plot.stderr}")
+for png in ("compaction_curve.png", "heckel.png", "pressures_vs_time.png", "size_classes.png"):
     p = out / png
-    check(p.exists() and p.stat().st_size > 10000, f"{png} missing or empty")
+    check(p.exists() and p.stat().st_size > 10000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n",
+          f"{png} missing, empty or not a PNG")
+bad = subprocess.run([tamp, "plot", str(work)], capture_output=True, text=True)
+check(bad.returncode != 0 and "no timeseries.csv" in bad.stderr, "tamp plot of a directory without a run")
+
+# Contacts by size class at every stage's end: one class here, well connected under the punch.
+with open(out / "size_classes.csv", newline="") as f:
+    classes = list(csv.DictReader(f))
+check(len(classes) == len(summary["stages"]), f"size_classes.csv: {len(classes)} rows")
+pressed = [c for c in classes if c["stage"] == "press"]
+check(pressed and float(pressed[0]["coordination"]) > 3 and int(pressed[0]["particles"]) == 400
+      and float(pressed[0]["mean_normal_force_N"]) > 0, f"size_classes.csv at the press: {pressed}")
+check(all("size_classes" in st for st in summary["stages"]), "summary stages lack size_classes")
+
+# The compaction equations of the press: a Heckel line with a positive yield pressure that fits
+# well above the rearrangement, and a Kawakita limiting strain between 0 and 1.
+heckel, kawakita = summary.get("heckel", {}), summary.get("kawakita", {})
+check(heckel.get("yield_pressure_Pa", 0) > 0 and heckel.get("r2", 0) > 0.9 and heckel.get("points", 0) >= 3,
+      f"summary heckel: {heckel}")
+check(0 < kawakita.get("a", 0) < 1 and kawakita.get("b_per_Pa", 0) > 0, f"summary kawakita: {kawakita}")
 
 for f in failures:
     print("FAIL", f)

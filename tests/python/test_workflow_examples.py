@@ -3,12 +3,14 @@
 physics their tests stand for: the ejected compact is wholly out of the die with no particle lost
 and fails in the diametral test (a peak, then a drop); the flow function's unconfined yield
 strength rises with the consolidation stress (seed 003), each consolidation reaching its stress;
-the periodic box's punches carry the same force.
+the periodic box's punches carry the same force; in the blend the larger particles have more
+contacts.
 Usage: test_workflow_examples.py OUTPUT_ROOT
 """
 import csv
 import json
 import pathlib
+import subprocess
 import sys
 
 root = pathlib.Path(sys.argv[1])
@@ -52,6 +54,25 @@ for a, b in zip(rows, rows[1:]):
 for r in rows:
     print(f"flow_function: sigma_1 {r['consolidation_stress_Pa']:.4g} Pa, sigma_c "
           f"{r['unconfined_yield_strength_Pa']:.4g} Pa, ffc {r['flowability_ffc']:.3g}")
+
+# Contacts by size class in the blend (seed 002, Fig. 13): at the end of the press the largest
+# particles have more contacts each than the smallest.
+with (root / "mixture_blend" / "size_classes.csv").open() as f:
+    rows = list(csv.DictReader(f))
+last = max(int(r["stage_index"]) for r in rows if r["stage"] == "press")
+press = sorted((r for r in rows if int(r["stage_index"]) == last), key=lambda r: float(r["diameter_m"]))
+small, big = float(press[0]["coordination"]), float(press[-1]["coordination"])
+if not big > small:
+    problems.append(f"mixture_blend: coordination {big} of the largest class not above {small}")
+print(f"mixture_blend: contacts per particle {small:.3g} (smallest class) to {big:.3g} (largest)")
+
+# The flow function's figure (what `tamp plot` draws for a sweep).
+script = pathlib.Path(__file__).resolve().parent.parent.parent / "scripts" / "plot_compaction.py"
+plot = subprocess.run(["/usr/bin/python3", str(script), str(root / "flow_function")],
+                      capture_output=True, text=True, timeout=300)
+png = root / "flow_function" / "flow_function.png"
+if plot.returncode != 0 or not png.exists() or png.read_bytes()[:4] != b"\x89PNG":
+    problems.append(f"flow_function: no flow_function.png ({plot.stderr})")
 
 # The periodic box: no die wall, so both punches carry the same force, and the bed's lateral
 # pressure (die_wall_pressure_Pa there) lies below the axial one.

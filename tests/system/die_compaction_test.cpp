@@ -2,12 +2,14 @@
 // rises with punch travel, punch force equals the sum of its contact forces, mass is conserved,
 // the bed springs back, and the result does not depend on the thread count.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <sstream>
 
+#include "analysis/measurements.hpp"
 #include "io/case_file.hpp"
 #include "process/simulation.hpp"
 #include "process/stage.hpp"
@@ -145,6 +147,17 @@ TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
   double on_walls = 0.0;
   for (const auto& w : world.walls) on_walls += w.force.z;
   EXPECT_NEAR(on_walls + fz, -weight, 1e-9 * punch.force.z);
+  // (4) The bed's Love-Weber stress against its boundary: the axial stress is the mean of the
+  // punch pressures (the die wall's friction carries their difference, on average half-way up),
+  // the lateral one the die-wall pressure (its normal forces at the radius R).
+  const analysis::Measurements m = analysis::measure(world, die, analysis::solid_volume(p));
+  std::printf("bed stress at %.4g Pa (lower %.4g Pa): szz %.4g Pa, (sxx + syy)/2 %.4g Pa against "
+              "the die wall's %.4g Pa, mean %.4g Pa, von Mises %.4g Pa\n",
+              m.upper_pressure, m.lower_pressure, m.stress.zz, 0.5 * (m.stress.xx + m.stress.yy),
+              m.wall_pressure, m.stress.mean(), m.stress.von_mises());
+  EXPECT_NEAR(m.stress.zz / m.mean_pressure, 1.0, 0.1);
+  EXPECT_NEAR(0.5 * (m.stress.xx + m.stress.yy) / m.wall_pressure, 1.0, 0.05);
+  EXPECT_GT(m.stress.von_mises(), 0.0);
 }
 
 TEST(DieCompactionEngineSlow, OneAndTwoThreadsGiveIdenticalOutput) {
