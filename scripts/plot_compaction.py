@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Figures of a die-compaction run (`tamp plot OUTDIR` runs this): the compaction curve (punch
 pressure versus relative density), the Heckel plot with the fit of summary.json, pressures and bed
-height versus time, contacts by size class at the end of the press; for a sweep, the flow
-function. Usage: plot_compaction.py OUTDIR  (writes
+height versus time, contacts by size class and density profiles at the end of the press; for a
+sweep, the flow function. Usage: plot_compaction.py OUTDIR  (writes
 OUTDIR/*.png)"""
 import csv
 import json
@@ -119,6 +119,44 @@ def size_class_plot(out):
     return out / "size_classes.png"
 
 
+def density_profile_plot(out):
+    """The bed's relative density along its height and across the die at the end of the last
+    press."""
+    path = out / "density_profiles.csv"
+    if not path.exists():
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    presses = sorted({int(r["stage_index"]) for r in rows if r["stage"] == "press"})
+    if not presses:
+        return None
+    rows = [r for r in rows if int(r["stage_index"]) == presses[-1]]
+    axial = [r for r in rows if r["direction"] == "axial"]
+    radial = [r for r in rows if r["direction"] == "radial"]
+    fig, axes = plt.subplots(1, 2 if radial else 1, figsize=(10 if radial else 5, 4), dpi=120,
+                             squeeze=False)
+    a1 = axes[0][0]
+    mid = [(float(r["from_m"]) + float(r["to_m"])) * 0.5e3 for r in axial]
+    a1.plot([float(r["relative_density"]) for r in axial], mid, "o-")
+    a1.set_xlabel("relative density [-]")
+    a1.set_ylabel("height above the lower punch [mm]")
+    a1.set_title("along the height (slices)", fontsize=9)
+    a1.grid(alpha=0.3)
+    if radial:
+        a2 = axes[0][1]
+        a2.plot([(float(r["from_m"]) + float(r["to_m"])) * 0.5e3 for r in radial],
+                [float(r["relative_density"]) for r in radial], "o-")
+        a2.set_xlabel("radius [mm]")
+        a2.set_ylabel("relative density [-]")
+        a2.set_title("across the die (rings)", fontsize=9)
+        a2.grid(alpha=0.3)
+    fig.suptitle(f"Density profiles at the end of the press (t = {float(rows[0]['time_s']) * 1e3:.4g} ms)")
+    fig.tight_layout()
+    fig.savefig(out / "density_profiles.png")
+    plt.close(fig)
+    return out / "density_profiles.png"
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -132,6 +170,7 @@ def main():
     s = read_series(out / "timeseries.csv")
     written.append(heckel_plot(out, s))
     written.append(size_class_plot(out))
+    written.append(density_profile_plot(out))
     stages = s["stage"]
     mpa = [p / 1e6 for p in s["upper_punch_pressure_Pa"]]
     lower_mpa = [p / 1e6 for p in s["lower_punch_pressure_Pa"]]

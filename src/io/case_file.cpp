@@ -1430,6 +1430,11 @@ private:
     };
     range("heckel_range", model_.analysis.heckel_from, model_.analysis.heckel_to);
     range("kawakita_range", model_.analysis.kawakita_from, model_.analysis.kawakita_to);
+    const Bounds bins{1.0, 1000.0, false, false};
+    model_.analysis.profile_slices =
+        static_cast<std::size_t>(r.integer("profile_slices", Need::optional, bins).value_or(10));
+    model_.analysis.profile_rings =
+        static_cast<std::size_t>(r.integer("profile_rings", Need::optional, bins).value_or(5));
     r.finish();
   }
 
@@ -2072,9 +2077,10 @@ std::string describe(const Model& m) {
     o += "]\n\n";
   }
   o += fmt::format("[analysis]  # fractions of the loading's peak pressure\nheckel_range = [{:g}, "
-                   "{:g}]\nkawakita_range = [{:g}, {:g}]\n\n",
+                   "{:g}]\nkawakita_range = [{:g}, {:g}]\nprofile_slices = {}\nprofile_rings = "
+                   "{}\n\n",
                    m.analysis.heckel_from, m.analysis.heckel_to, m.analysis.kawakita_from,
-                   m.analysis.kawakita_to);
+                   m.analysis.kawakita_to, m.analysis.profile_slices, m.analysis.profile_rings);
   o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n"
                    "checkpoint_every = {:g}\ncheckpoint_wall_interval = {:g}\n",
                    m.output.dir, m.output.every, m.output.snapshot_every, m.output.checkpoint_every,

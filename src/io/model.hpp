@@ -236,6 +236,8 @@ struct Sweep {
 struct Analysis {
   double heckel_from = 0.2, heckel_to = 1.0;
   double kawakita_from = 0.02, kawakita_to = 1.0;
+  // The density profiles at every stage's end: slices of the bed's height, rings of the die.
+  std::size_t profile_slices = 10, profile_rings = 5;
 };
 
 struct Model {

@@ -17,6 +17,7 @@
 
 #include "core/diagnostics.hpp"
 #include "io/class_statistics_writer.hpp"
+#include "io/density_profile_writer.hpp"
 #include "io/progress.hpp"
 #include "io/timeseries_reader.hpp"
 #include "io/timeseries_writer.hpp"
@@ -270,6 +271,7 @@ private:
         in.get(c.coordination), in.get(c.wall_coordination), in.get(c.mean_normal_force);
         in.get(c.max_normal_force);
       }
+      in.get_vector(r.axial), in.get_vector(r.radial);
       summary_.stages.push_back(r);
     }
     const auto n_warnings = in.get<std::uint64_t>();
@@ -326,6 +328,7 @@ private:
         out.put(c.coordination), out.put(c.wall_coordination), out.put(c.mean_normal_force);
         out.put(c.max_normal_force);
       }
+      out.put_vector(r.axial), out.put_vector(r.radial);
     }
     out.put<std::uint64_t>(summary_.warnings.size());
     for (const auto& w : summary_.warnings) out.put_string(w);
@@ -449,6 +452,7 @@ private:
       summary_.stages.push_back({spec.name, stage_->ended_by(), ctx_.stage_start, world_.time(),
                                  world_.steps() - stage_steps_before_, stage_->results(ctx_),
                                  analysis::class_statistics(world_)});
+      density_profiles(summary_.stages.back());
       if (spec.name == "release") summary_.released_bed_height = last_.bed_height;
       if (spec.name == "press" || spec.name == "hold")
         ctx_.loaded_compact_radius = analysis::compact_radius(world_.particles);
@@ -526,8 +530,24 @@ private:
     std::vector<std::string> names;
     for (const auto& m : model_.materials) names.push_back(m.name);
     io::write_class_statistics((out_ / "size_classes.csv").string(), classes, names);
+    std::vector<io::StageProfiles> profiles;
+    for (const auto& st : summary_.stages)
+      profiles.push_back({st.name, st.end, st.axial, st.radial});
+    io::write_density_profiles((out_ / "density_profiles.csv").string(), profiles);
     // A finished run needs no checkpoint; a stale one would resume into a finished run.
     fs::remove(out_ / "checkpoint.bin");
+  }
+
+  // The bed's relative density by height and by radius (in the die) at a stage's end.
+  void density_profiles(StageRecord& r) const {
+    const auto& p = world_.particles;
+    if (p.size() == 0) return;
+    const double floor = world_.walls[die_.lower].point.z, top = analysis::bed_top(p);
+    if (!(top > floor)) return;
+    const auto& a = model_.analysis;
+    r.axial = analysis::axial_profile(p, floor, top, die_.punch_area(), a.profile_slices);
+    if (die_.box_area == 0.0)
+      r.radial = analysis::radial_profile(p, die_.radius, floor, top, a.profile_rings);
   }
 
   // Heckel and Kawakita over the loading curve, read back from the time series (the whole run's,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "analysis/compaction_fits.hpp"
+#include "analysis/density_profile.hpp"
 #include "analysis/measurements.hpp"
 #include "engine/world.hpp"
 #include "io/model.hpp"
@@ -28,6 +29,7 @@ struct StageRecord {
   std::int64_t steps = 0;
   std::vector<StageResult> results; // what the stage measured (ejection force, strength, ...)
   std::vector<analysis::ClassStatistics> classes; // contacts by size class at the stage's end
+  std::vector<analysis::ProfileBin> axial = {}, radial = {}; // density profiles at the stage's end
 };
 
 struct RunSummary {

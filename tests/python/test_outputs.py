@@ -81,7 +81,8 @@ for ds in datasets:
 
 plot = subprocess.run([tamp, "plot", str(out)], capture_output=True, text=True, timeout=300)
 check(plot.returncode == 0, f"tamp plot failed: {plot.stderr}")
-for png in ("compaction_curve.png", "heckel.png", "pressures_vs_time.png", "size_classes.png"):
+for png in ("compaction_curve.png", "heckel.png", "pressures_vs_time.png", "size_classes.png",
+            "density_profiles.png"):
     p = out / png
     check(p.exists() and p.stat().st_size > 10000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n",
           f"{png} missing, empty or not a PNG")
@@ -96,6 +97,18 @@ pressed = [c for c in classes if c["stage"] == "press"]
 check(pressed and float(pressed[0]["coordination"]) > 3 and int(pressed[0]["particles"]) == 400
       and float(pressed[0]["mean_normal_force_N"]) > 0, f"size_classes.csv at the press: {pressed}")
 check(all("size_classes" in st for st in summary["stages"]), "summary stages lack size_classes")
+
+# Density profiles at every stage's end: the slices average to the bed's relative density (they
+# cover it from the lower punch to its top), and the ring at the die wall is the loosest (the
+# wall orders the layer next to it).
+with open(out / "density_profiles.csv", newline="") as f:
+    profiles = [r for r in csv.DictReader(f) if r["stage"] == "press"]
+axial = [float(r["relative_density"]) for r in profiles if r["direction"] == "axial"]
+radial = [float(r["relative_density"]) for r in profiles if r["direction"] == "radial"]
+end_of_press = [r for r in rows if r["stage"] == "press"][-1]
+check(len(axial) == 10 and abs(sum(axial) / 10 / float(end_of_press["relative_density"]) - 1) < 1e-3,
+      f"density_profiles.csv axial {axial} against {end_of_press['relative_density']}")
+check(len(radial) == 5 and radial[-1] < min(radial[:-1]), f"density_profiles.csv radial {radial}")
 
 # The compaction equations of the press: a Heckel line with a positive yield pressure that fits
 # well above the rearrangement, and a Kawakita limiting strain between 0 and 1.

@@ -85,6 +85,14 @@ if not abs(lower / upper - 1.0) < 0.01:
     problems.append(f"periodic_box_lps: lower/upper punch pressure {lower / upper:.4f}, not 1")
 if not 0.1 * upper < lateral < upper:
     problems.append(f"periodic_box_lps: lateral pressure {lateral:.4g} Pa at {upper:.4g} Pa axial")
+# The servo holds the box's upper punch at 400 MPa within 1 % (after five response times).
+with (out / "timeseries.csv").open() as f:
+    hold = [r for r in csv.DictReader(f) if r["stage"] == "hold"]
+start = float(hold[0]["time_s"])
+held = [float(r["upper_punch_pressure_Pa"]) for r in hold if float(r["time_s"]) > start + 5e-6]
+if not held or max(abs(p / 400e6 - 1.0) for p in held) > 0.01:
+    problems.append(f"periodic_box_lps: the servo hold ranged {min(held):.4g}..{max(held):.4g} Pa")
+print(f"periodic_box_lps: hold {min(held) / 1e6:.4g}..{max(held) / 1e6:.4g} MPa")
 print(f"periodic_box_lps: at {upper:.4g} Pa lower/upper {lower / upper:.5f}, lateral "
       f"{lateral:.4g} Pa, relative density {float(press['relative_density']):.4f}")
 
