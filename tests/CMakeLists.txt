@@ -35,8 +35,9 @@ foreach(t cli_errors outputs checkpoint)
   set_tests_properties(python.${t} PROPERTIES LABELS cli TIMEOUT 900)
 endforeach()
 # Six runs of the small die: Release only (the sanitizer build covers checkpoints in
-# tests/system/checkpoint_test.cpp).
-set_tests_properties(python.checkpoint PROPERTIES LABELS "cli;slow")
+# tests/system/checkpoint_test.cpp). The outputs' run and its figures too: the sanitizer build
+# writes the same files in the system tests' whole runs (tests/system/die_compaction_test.cpp).
+set_tests_properties(python.checkpoint python.outputs PROPERTIES LABELS "cli;slow")
 
 # Every example is run as a smoke test (Release only: they are full runs).
 file(GLOB TAMP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.toml)
