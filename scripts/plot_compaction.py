@@ -87,18 +87,23 @@ def flow_function_plot(out):
     return out / "flow_function.png"
 
 
-def size_class_plot(out):
-    """Coordination number and mean contact normal force by particle size at the end of the last
-    press (seed 002, Figs. 13-14)."""
-    path = out / "size_classes.csv"
+def last_press_rows(path):
+    """The rows of a per-stage table (size_classes.csv, density_profiles.csv) written at the end of
+    the last press; none without the file or a press."""
     if not path.exists():
-        return None
+        return []
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     presses = sorted({int(r["stage_index"]) for r in rows if r["stage"] == "press"})
-    if not presses:
+    return [r for r in rows if presses and int(r["stage_index"]) == presses[-1]]
+
+
+def size_class_plot(out):
+    """Coordination number and mean contact normal force by particle size at the end of the last
+    press (seed 002, Figs. 13-14)."""
+    rows = last_press_rows(out / "size_classes.csv")
+    if not rows:
         return None
-    rows = [r for r in rows if int(r["stage_index"]) == presses[-1]]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), dpi=120)
     for material in sorted({r["material"] for r in rows}):
         mine = [r for r in rows if r["material"] == material]
@@ -122,15 +127,9 @@ def size_class_plot(out):
 def density_profile_plot(out):
     """The bed's relative density along its height and across the die at the end of the last
     press."""
-    path = out / "density_profiles.csv"
-    if not path.exists():
+    rows = last_press_rows(out / "density_profiles.csv")
+    if not rows:
         return None
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    presses = sorted({int(r["stage_index"]) for r in rows if r["stage"] == "press"})
-    if not presses:
-        return None
-    rows = [r for r in rows if int(r["stage_index"]) == presses[-1]]
     axial = [r for r in rows if r["direction"] == "axial"]
     radial = [r for r in rows if r["direction"] == "radial"]
     fig, axes = plt.subplots(1, 2 if radial else 1, figsize=(10 if radial else 5, 4), dpi=120,

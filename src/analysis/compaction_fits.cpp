@@ -37,6 +37,15 @@ double peak_pressure(const std::vector<LoadingPoint>& loading) {
   return peak;
 }
 
+// The loaded points with pressure within [lo, hi] x the peak.
+std::vector<LoadingPoint> in_range(const std::vector<LoadingPoint>& loading, double lo, double hi) {
+  const double peak = peak_pressure(loading);
+  std::vector<LoadingPoint> out;
+  for (const auto& q : loading)
+    if (q.pressure > 0 && q.pressure >= lo * peak && q.pressure <= hi * peak) out.push_back(q);
+  return out;
+}
+
 } // namespace
 
 HeckelFit fit_heckel(const std::vector<LoadingPoint>& loading, double lo, double hi,
@@ -44,8 +53,7 @@ HeckelFit fit_heckel(const std::vector<LoadingPoint>& loading, double lo, double
   HeckelFit f;
   const double peak = peak_pressure(loading);
   std::vector<double> x, y;
-  for (const auto& q : loading) {
-    if (q.pressure < lo * peak || q.pressure > hi * peak || q.pressure <= 0) continue;
+  for (const auto& q : in_range(loading, lo, hi)) {
     if (!(q.relative_density < 1.0)) {
       error = fmt::format("relative density {:.4g} >= 1 at {:.4g} Pa: ln(1/(1-D)) undefined",
                           q.relative_density, q.pressure);
@@ -69,8 +77,7 @@ KawakitaFit fit_kawakita(const std::vector<LoadingPoint>& loading, double initia
   KawakitaFit f;
   const double peak = peak_pressure(loading);
   std::vector<double> x, y;
-  for (const auto& q : loading) {
-    if (q.pressure < lo * peak || q.pressure > hi * peak || q.pressure <= 0) continue;
+  for (const auto& q : in_range(loading, lo, hi)) {
     const double strain = (initial_height - q.bed_height) / initial_height;
     if (!(strain > 0)) continue; // the bed has not moved yet
     x.push_back(q.pressure);
