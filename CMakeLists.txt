@@ -23,6 +23,9 @@ set(TAMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conve
 # sqrt() never needs to set errno here; without this, every sqrt carries a branch to the libm call.
 # (No -ffast-math: results must stay IEEE-exact and reproducible, and NaN checks must work.)
 add_compile_options(-fno-math-errno)
+# No fused multiply-adds behind the code's back: the batched kernels' copies for AVX2 and AVX-512
+# must give the same bits as the baseline build and the scalar reference path.
+add_compile_options(-ffp-contract=off)
 
 if(TAMP_FUZZ)
   # Coverage instrumentation for every source the fuzzer reaches, plus ASan and UBSan.

@@ -2,6 +2,7 @@
 // Sums that give the same bits on any thread count: partial sums over fixed-size blocks (the
 // block boundaries do not depend on the number of threads), then a serial sum of the partials.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace tamp::engine {
@@ -23,6 +24,24 @@ template <class T, class F> T deterministic_sum(std::size_t n, F term) {
     for (std::size_t i = b * kSumBlock; i < end; ++i) s += term(i);
     partial[b] = s;
   }
+  T total{};
+  for (const T& p : partial) total += p;
+  return total;
+}
+
+// The same sum when term(i) is exactly zero for every i of 0 .. n-1 not in `indices` (sorted):
+// the same blocks of i, each summed in order; the zeros left out change no bit (a sum that starts
+// at +0 never becomes -0).
+template <class T, class F>
+T deterministic_sum_over(const std::vector<std::uint32_t>& indices, std::size_t n, F term) {
+  const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
+  if (blocks <= 1) {
+    T s{};
+    for (const std::uint32_t i : indices) s += term(i);
+    return T{} + s;
+  }
+  std::vector<T> partial(blocks, T{});
+  for (const std::uint32_t i : indices) partial[i / kSumBlock] += term(i);
   T total{};
   for (const T& p : partial) total += p;
   return total;

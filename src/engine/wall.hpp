@@ -98,6 +98,26 @@ struct WallGap {
   bool touching = false;
 };
 
+// Whether a sphere is within `margin` of touching the wall (conservatively: it may still be
+// farther), for the lists of the particles a wall may meet.
+inline bool within_reach(const Wall& w, const Vec3& x, double r, double margin) noexcept {
+  if (w.shape == WallShape::plane) {
+    const Vec3 d = x - w.point;
+    const double s = dot(d, w.inward);
+    if (!(s < r + margin)) return false;
+    if (w.disc_radius > 0.0) {
+      const Vec3 lateral = d - s * w.inward;
+      const double reach = w.disc_radius + margin;
+      return norm2(lateral) <= reach * reach;
+    }
+    return true;
+  }
+  // Inside the die or at its rim, a sphere touches only if its centre is within r of the radius.
+  const double dx = x.x - w.point.x, dy = x.y - w.point.y;
+  const double inner = w.radius - r - margin;
+  return inner <= 0.0 || dx * dx + dy * dy > inner * inner;
+}
+
 inline WallGap wall_gap(const Wall& w, const Vec3& x, double r) noexcept {
   WallGap g;
   if (w.shape == WallShape::plane) {

@@ -11,8 +11,6 @@
 namespace tamp::engine {
 
 namespace {
-// Below this many items a loop runs serially: forking threads costs more than it saves.
-constexpr std::size_t kParallelMin = 512;
 // Particles are re-ordered in space at every this many neighbour-list builds.
 constexpr std::int64_t kReorderEvery = 20;
 } // namespace
@@ -187,7 +185,10 @@ void World::rebuild_neighbours() {
       return particles.body[q.i] >= 0 && particles.body[q.i] == particles.body[q.j];
     });
   contacts_.rebuild(std::move(pairs), n);
+  find_uniform_pair_model();
+  shared_threads_ = 0;
   x_at_build_ = particles.x;
+  wall_reach_valid_ = false;
   rebuild_pending_ = false;
   ++rebuilds_;
 }
@@ -287,6 +288,8 @@ std::vector<std::int64_t> World::remove_particles(const std::vector<std::size_t>
   apply_order(order);
   // The per-particle contact lists must be rebuilt, and the forces of the remaining ones too.
   contacts_.rebuild(contacts_.pairs, particles.size());
+  shared_threads_ = 0;
+  wall_reach_valid_ = false;
   rebuild_pending_ = true;
   forces_valid_ = false;
   return ids;
@@ -365,13 +368,18 @@ void World::compute_wall_forces() {
   auto& p = particles;
   const std::size_t n = p.size();
   const double dt = settings_.dt;
+  const bool reach = update_wall_reach();
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
     WallContacts& wc = wall_contacts_[w];
     const Vec3 v_wall = wall.velocity();
     double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
+    // Only the particles within the wall's reach can touch it (all of them without the lists).
+    const std::uint32_t* within = reach ? wall_reach_[w].data() : nullptr;
+    const std::size_t count = reach ? wall_reach_[w].size() : n;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (count >= kParallelMin)
+    for (std::size_t m = 0; m < count; ++m) {
+      const std::size_t i = within ? within[m] : m;
       if (!wall.active) { // a wall taken away lets go of everything, bonds included
         if (wc.touching[i]) wc.open(i);
         continue;
@@ -416,17 +424,53 @@ void World::compute_wall_forces() {
   }
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const WallContacts& wc = wall_contacts_[w];
-    walls[w].force = deterministic_sum<Vec3>(n, [&](std::size_t i) { return wc.force_on_wall[i]; });
+    // A particle out of reach adds exact zeros: the sums over the reach lists have the same bits.
+    const auto force = [&](std::size_t i) { return wc.force_on_wall[i]; };
     // Normal force and stiffness in one pass (component-wise: the same sums as two passes).
-    const Vec3 sums = deterministic_sum<Vec3>(n, [&](std::size_t i) {
+    const auto normal = [&](std::size_t i) {
       return Vec3{wc.normal_force[i], wc.stiffness[i], 0.0};
-    });
+    };
+    walls[w].force = reach ? deterministic_sum_over<Vec3>(wall_reach_[w], n, force)
+                           : deterministic_sum<Vec3>(n, force);
+    const Vec3 sums = reach ? deterministic_sum_over<Vec3>(wall_reach_[w], n, normal)
+                            : deterministic_sum<Vec3>(n, normal);
     walls[w].normal_force_sum = sums.x;
     walls[w].stiffness_sum = sums.y;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < n; ++i) count += wc.touching[i];
-    walls[w].contacts = count;
+    std::size_t touching = 0;
+    if (reach)
+      for (const std::uint32_t i : wall_reach_[w]) touching += wc.touching[i];
+    else
+      for (std::size_t i = 0; i < n; ++i) touching += wc.touching[i];
+    walls[w].contacts = touching;
   }
+}
+
+bool World::update_wall_reach() {
+  // A cohesive contact may hold beyond any fixed reach: every particle is checked.
+  if (cohesive_ || reference_only_) return false;
+  const double skin = settings_.skin;
+  bool current = wall_reach_valid_ && wall_reach_.size() == walls.size();
+  for (std::size_t w = 0; current && w < walls.size(); ++w) {
+    const Wall& now = walls[w];
+    const Wall& then = wall_at_reach_[w];
+    // Anything but a translation of up to half the skin makes new lists.
+    current = now.shape == then.shape && now.active == then.active && now.inward == then.inward &&
+              now.disc_radius == then.disc_radius && now.radius == then.radius &&
+              now.top == then.top && norm2(now.point - then.point) <= 0.25 * skin * skin;
+  }
+  if (current) return true;
+  // Lists from the positions of the last neighbour-list build: since then no particle has moved
+  // more than half the skin, and no wall more than half the skin since these lists: a reach of
+  // one skin misses no contact.
+  const auto& x = x_at_build_.size() == particles.size() ? x_at_build_ : particles.x;
+  wall_reach_.assign(walls.size(), {});
+  wall_at_reach_ = walls;
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (within_reach(walls[w], x[i], particles.radius[i], skin))
+        wall_reach_[w].push_back(static_cast<std::uint32_t>(i));
+  wall_reach_valid_ = true;
+  return true;
 }
 
 void World::gather_forces() {
@@ -455,8 +499,13 @@ void World::gather_forces() {
 
 void World::compute_forces() {
   if (needs_rebuild()) rebuild_neighbours();
-  compute_pair_forces();
-  gather_forces();       // sets force = gravity + pair forces
+  if (uniform_pair_model_ >= 0 && !reference_only_) { // sets force = gravity + pair forces
+    compute_pair_forces_batched(std::get<contact::HertzMindlin::Params>(
+        models_[static_cast<std::size_t>(uniform_pair_model_)].law));
+  } else {
+    compute_pair_forces();
+    gather_forces(); // sets force = gravity + pair forces
+  }
   compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
   gather_body_forces();
   forces_valid_ = true;

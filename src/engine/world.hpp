@@ -16,6 +16,9 @@
 
 namespace tamp::engine {
 
+// Below this many items a loop runs serially: forking threads costs more than it saves.
+inline constexpr std::size_t kParallelMin = 512;
+
 struct WallContacts {
   std::vector<contact::LawState> state; // per particle
   std::vector<std::uint8_t> touching;   // per particle
@@ -96,6 +99,13 @@ public:
   }
   std::size_t wall_index(const std::string& name) const;
 
+  // Runs only the scalar reference loops (every pair through the law's own function, every
+  // particle against every wall), for tests that the fast paths give the same bits.
+  void use_reference_paths(bool on) noexcept {
+    reference_only_ = on;
+    wall_reach_valid_ = false;
+  }
+
   std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
 
@@ -117,7 +127,33 @@ private:
   void apply_order(const std::vector<std::uint32_t>& order);
   bool needs_rebuild() const;
   void compute_pair_forces();
+  // The batched Hertz-Mindlin path of compute_pair_forces (engine/hertz_mindlin_batch.hpp), for
+  // a bed whose particle pairs all have one Hertz-Mindlin law without rolling friction.
+  void compute_pair_forces_batched(const contact::HertzMindlin::Params& law);
+  // The one law of every particle pair, or -1: set at each neighbour-list build.
+  void find_uniform_pair_model();
+  int uniform_pair_model_ = -1;
+  // The batched path adds each pair's force to its particles as it goes, where a particle's pairs
+  // all fall to one thread (the batches are split into `threads` contiguous ranges); the
+  // others ("shared") are summed afterwards from the stored pair forces in the same pair order, so
+  // the bits do not depend on the thread count. Recomputed when the list or the thread count
+  // changes (shared_threads_ = 0: not computed).
+  void mark_shared_particles(int threads, std::size_t batches);
+  std::vector<std::uint8_t> shared_;
+  std::vector<std::uint32_t> shared_list_;
+  std::vector<std::size_t> thread_first_batch_;      // thread t runs batches [t], .. [t + 1] - 1
+  std::vector<std::size_t> batch_work_;              // estimated work of each batch
+  std::vector<double> thread_share_;                 // of the work, per thread
+  std::vector<double> thread_seconds_, thread_work_; // measured since the last split
+  int shared_threads_ = 0;
   void compute_wall_forces();
+  // The particles that may touch each wall before the next neighbour-list build (within one skin
+  // of it at that build); false when every particle must be checked (cohesive laws).
+  bool update_wall_reach();
+  std::vector<std::vector<std::uint32_t>> wall_reach_;
+  std::vector<Wall> wall_at_reach_; // the walls when the lists were made
+  bool wall_reach_valid_ = false;
+  bool reference_only_ = false;
   void gather_forces();
 
   EngineSettings settings_;

@@ -129,6 +129,9 @@ void World::load(BinaryReader& in) {
   touching_pairs_ = in.get<std::uint64_t>();
   capped_ = in.get<std::uint64_t>();
   time_ = static_cast<double>(steps_) * settings_.dt;
+  find_uniform_pair_model();
+  shared_threads_ = 0;
+  wall_reach_valid_ = false;
 }
 
 } // namespace tamp::engine

@@ -191,3 +191,34 @@ TEST(DieCompactionEngine, AnExistingOutputDirectoryIsNotOverwritten) {
   EXPECT_THROW(process::run_case(model, o), RunError);
   EXPECT_TRUE(fs::exists(dir / "precious.txt"));
 }
+
+// The engine's fast paths (the batched Hertz-Mindlin pairs, the walls' reach lists, the threads
+// adding forces as they go) against its scalar reference loops on one thread: fill, settle and
+// press must end with the same bits.
+TEST(DieCompactionEngine, FastPathsGiveTheReferenceBits) {
+  const io::Model model = io::load_case(kCase);
+  test::StageRunner fast(model), reference(model);
+  reference.world.use_reference_paths(true);
+  const int threads = omp_get_max_threads();
+  for (std::size_t s = 0; s < 3; ++s) {
+    omp_set_num_threads(2);
+    fast.run(s);
+    omp_set_num_threads(1);
+    reference.run(s);
+  }
+  omp_set_num_threads(threads);
+  const auto& a = fast.world.particles;
+  const auto& b = reference.world.particles;
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(fast.world.touching_pairs(), a.size());
+  EXPECT_EQ(fast.world.touching_pairs(), reference.world.touching_pairs());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    differ += !(a.x[i] == b.x[i] && a.v[i] == b.v[i] && a.omega[i] == b.omega[i] &&
+                a.force[i] == b.force[i] && a.torque[i] == b.torque[i]);
+  EXPECT_EQ(differ, 0u) << "particles whose state differs";
+  for (std::size_t w = 0; w < fast.world.walls.size(); ++w) {
+    EXPECT_EQ(fast.world.walls[w].force, reference.world.walls[w].force) << w;
+    EXPECT_EQ(fast.world.walls[w].contacts, reference.world.walls[w].contacts) << w;
+  }
+}

@@ -15,8 +15,9 @@ namespace tamp::contact {
 // spin within one step (|tau| dt <= I |omega|); otherwise omega chatters around zero.
 inline Vec3 rolling_torque(double mu_r, double fn, double radius, const Vec3& omega, double inertia,
                            double dt) noexcept {
+  if (mu_r <= 0.0 || fn <= 0.0) return Vec3{}; // before the root: most laws run without it
   const double w = norm(omega);
-  if (mu_r <= 0.0 || fn <= 0.0 || w == 0.0) return Vec3{};
+  if (w == 0.0) return Vec3{};
   const double magnitude = std::min(mu_r * fn * radius, inertia * w / dt);
   return omega * (-magnitude / w);
 }

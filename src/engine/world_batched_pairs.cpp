@@ -1,0 +1,233 @@
+// The fast path of the particle-pair forces: contacts gathered into batches and evaluated by the
+// batched Hertz-Mindlin kernel, with the same results, bit for bit, as the scalar path in
+// world.cpp.
+#include <algorithm>
+#include <cassert>
+#include <omp.h>
+#include <variant>
+
+#include "engine/hertz_mindlin_batch.hpp"
+#include "engine/world.hpp"
+
+namespace tamp::engine {
+
+namespace {
+// The spring of a contact in a bed whose pairs all have one Hertz-Mindlin law: its state holds
+// the Hertz-Mindlin alternative (a fresh state is the first alternative, which is that one). The
+// variant's check is skipped on purpose: its tag lies in the next cache line, and reading it cost
+// 13 % of the die benchmark.
+inline contact::HertzMindlin::State& spring_of(contact::LawState& s) noexcept {
+  static_assert(std::is_same_v<std::variant_alternative_t<0, contact::LawState>,
+                               contact::HertzMindlin::State>);
+  assert(s.index() == 0);
+  if (s.index() != 0) __builtin_unreachable();
+  return *std::get_if<0>(&s);
+}
+} // namespace
+
+void World::find_uniform_pair_model() {
+  uniform_pair_model_ = -1;
+  std::vector<std::uint8_t> present(n_materials_, 0);
+  for (const std::uint16_t m : particles.material) present[m] = 1;
+  int common = -1;
+  for (std::size_t a = 0; a < n_materials_; ++a)
+    for (std::size_t b = 0; b < n_materials_; ++b) {
+      if (!present[a] || !present[b]) continue;
+      const int m = model_of_pair_[a * n_materials_ + b];
+      if (common >= 0 && m != common) return; // two laws among the particles
+      common = m;
+    }
+  if (common < 0) return;
+  const contact::ContactModel& model = models_[static_cast<std::size_t>(common)];
+  if (std::holds_alternative<contact::HertzMindlin::Params>(model.law) &&
+      model.rolling_friction == 0.0 && !model.acts_beyond_contact())
+    uniform_pair_model_ = common;
+}
+
+void World::mark_shared_particles(int threads, std::size_t batches) {
+  const auto& c = contacts_;
+  const std::size_t n = particles.size();
+  const auto t_count = static_cast<std::size_t>(threads);
+  // Each thread a contiguous range of batches of about equal time. A touching pair costs about
+  // four times an open one; and threads are not equally fast (on this project's 2-core machine
+  // the second ran 30 % slower, whichever half of the pairs it had): the shares follow each
+  // thread's measured speed since the last split. The split changes no result.
+  constexpr std::size_t kTouchingWeight = 4;
+  std::vector<std::size_t> work(batches, 0);
+  for (std::size_t k = 0; k < c.size(); ++k)
+    work[k / HertzMindlinBatch::kCapacity] += 1 + (c.touching[k] ? kTouchingWeight - 1 : 0);
+  std::size_t total = 0;
+  for (const std::size_t w : work) total += w;
+  if (thread_share_.size() != t_count)
+    thread_share_.assign(t_count, 1.0 / static_cast<double>(threads));
+  if (thread_seconds_.size() == t_count) {
+    std::vector<double> speed(t_count, 0.0);
+    double sum = 0.0;
+    bool measured = true;
+    for (std::size_t t = 0; t < t_count; ++t) {
+      measured = measured && thread_seconds_[t] > 0.0 && thread_work_[t] > 0.0;
+      speed[t] = measured ? thread_work_[t] / thread_seconds_[t] : 0.0;
+      sum += speed[t];
+    }
+    if (measured) // halfway to the measured shares: no see-saw on noisy timings
+      for (std::size_t t = 0; t < t_count; ++t)
+        thread_share_[t] = 0.5 * thread_share_[t] + 0.5 * speed[t] / sum;
+  }
+  thread_seconds_.assign(t_count, 0.0);
+  thread_work_.assign(t_count, 0.0);
+  thread_first_batch_.assign(t_count + 1, batches);
+  thread_first_batch_[0] = 0;
+  std::size_t done = 0, t = 1;
+  double due = thread_share_[0] * static_cast<double>(total);
+  for (std::size_t b = 0; b < batches && t < t_count; ++b) {
+    while (t < t_count && static_cast<double>(done) >= due) {
+      thread_first_batch_[t] = b;
+      due += thread_share_[t++] * static_cast<double>(total);
+    }
+    done += work[b];
+  }
+  batch_work_ = std::move(work);
+  // The thread of a pair: the last range that starts at or before its batch.
+  auto thread_of = [&](std::uint32_t pair) {
+    const std::size_t b = pair / HertzMindlinBatch::kCapacity;
+    return std::upper_bound(thread_first_batch_.begin(), thread_first_batch_.end() - 1, b) -
+           thread_first_batch_.begin();
+  };
+  shared_.assign(n, 0);
+  shared_list_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (c.offset[i] == c.offset[i + 1]) continue;
+    // Entries are in increasing pair order: the first and the last bound the particle's pairs.
+    const std::uint32_t first = c.pair_of[c.offset[i]] >> 1;
+    const std::uint32_t last = c.pair_of[c.offset[i + 1] - 1] >> 1;
+    if (thread_of(first) != thread_of(last)) {
+      shared_[i] = 1;
+      shared_list_.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  shared_threads_ = threads;
+}
+
+void World::compute_pair_forces_batched(const contact::HertzMindlin::Params& law) {
+  auto& p = particles;
+  auto& c = contacts_;
+  const std::size_t n_particles = p.size();
+  const std::size_t np = c.size();
+  const std::size_t batches =
+      (np + HertzMindlinBatch::kCapacity - 1) / HertzMindlinBatch::kCapacity;
+  const double dt = settings_.dt;
+  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
+  const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
+  std::size_t touching = 0;
+  double worst = 0.0;
+#pragma omp parallel num_threads(threads) reduction(+ : touching) reduction(max : worst)
+  {
+    const auto t_count = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles)
+      mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
+      // (the barrier at the end of `single`: every thread sees the marks)
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n_particles; ++i)
+      if (!shared_[i]) {
+        p.force[i] = p.mass[i] * g;
+        p.torque[i] = {};
+      }
+    HertzMindlinBatch batch; // per thread, on its stack
+    std::uint32_t slot[HertzMindlinBatch::kCapacity];
+    const std::size_t first_batch = thread_first_batch_[t], end_batch = thread_first_batch_[t + 1];
+    const double started = omp_get_wtime();
+    double done = 0.0;
+    for (std::size_t block = first_batch; block < end_batch; ++block) {
+      done += static_cast<double>(batch_work_[block]);
+      const std::size_t end = std::min(np, (block + 1) * HertzMindlinBatch::kCapacity);
+      // Which pairs touch, without a branch on it (half the candidates do not: a branch would
+      // be mispredicted half the time); pairs that have just come apart are opened, their
+      // slots zeroed.
+      std::size_t n = 0;
+      for (std::size_t k = block * HertzMindlinBatch::kCapacity; k < end; ++k) {
+        const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
+        const Vec3 d = settings_.periodic.image(p.x[j] - p.x[i]);
+        const double rsum = p.radius[i] + p.radius[j];
+        const bool now = !(norm2(d) >= rsum * rsum); // as the scalar path: NaN counts as touching
+        batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
+        batch.ri[n] = p.radius[i], batch.rj[n] = p.radius[j];
+        slot[n] = static_cast<std::uint32_t>(k);
+        n += now ? 1 : 0;
+        if (!now & (c.touching[k] != 0)) {
+          c.touching[k] = 0;
+          c.state[k] = {};
+          c.force_on_j[k] = {};
+          c.torque_i[k] = {};
+          c.torque_j[k] = {};
+          c.normal_force[k] = 0.0;
+        }
+      }
+      // The rest of the touching pairs' kinematics and springs.
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
+        const Vec3 xi = spring_of(c.state[k]).xi;
+        batch.mi[q] = p.mass[i], batch.mj[q] = p.mass[j];
+        batch.vix[q] = p.v[i].x, batch.viy[q] = p.v[i].y, batch.viz[q] = p.v[i].z;
+        batch.vjx[q] = p.v[j].x, batch.vjy[q] = p.v[j].y, batch.vjz[q] = p.v[j].z;
+        batch.wix[q] = p.omega[i].x, batch.wiy[q] = p.omega[i].y, batch.wiz[q] = p.omega[i].z;
+        batch.wjx[q] = p.omega[j].x, batch.wjy[q] = p.omega[j].y, batch.wjz[q] = p.omega[j].z;
+        batch.xix[q] = xi.x, batch.xiy[q] = xi.y, batch.xiz[q] = xi.z;
+      }
+      batch.size = n;
+      evaluate_hertz_mindlin_batch(law, dt, batch);
+      // Store the results; add them to the particles this thread owns, in pair order.
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
+        const Vec3 fj{batch.fx[q], batch.fy[q], batch.fz[q]};
+        const Vec3 ti{batch.tix[q], batch.tiy[q], batch.tiz[q]};
+        const Vec3 tj{batch.tjx[q], batch.tjy[q], batch.tjz[q]};
+        spring_of(c.state[k]).xi = {batch.ox[q], batch.oy[q], batch.oz[q]};
+        c.touching[k] = 1;
+        c.force_on_j[k] = fj;
+        c.normal_force[k] = batch.fn[q];
+        if (shared_[i] | shared_[j]) { // summed below (a private end's torque is not read)
+          c.torque_i[k] = ti;
+          c.torque_j[k] = tj;
+        }
+        if (!shared_[i]) {
+          p.force[i] -= fj;
+          p.torque[i] += ti;
+        }
+        if (!shared_[j]) {
+          p.force[j] += fj;
+          p.torque[j] += tj;
+        }
+        worst = std::max(worst, batch.overlap_ratio[q]);
+      }
+      touching += n;
+    }
+    thread_seconds_[t] += omp_get_wtime() - started;
+    thread_work_[t] += done;
+#pragma omp barrier
+    // The shared particles, as gather_forces() sums them: gravity, then every pair in order.
+#pragma omp for schedule(static)
+    for (std::size_t s = 0; s < shared_list_.size(); ++s) {
+      const std::uint32_t i = shared_list_[s];
+      Vec3 f = p.mass[i] * g;
+      Vec3 tq{};
+      for (std::uint32_t e = c.offset[i]; e < c.offset[i + 1]; ++e) {
+        const std::uint32_t entry = c.pair_of[e], k = entry >> 1;
+        if (entry & 1u) {
+          f += c.force_on_j[k];
+          tq += c.torque_j[k];
+        } else {
+          f -= c.force_on_j[k];
+          tq += c.torque_i[k];
+        }
+      }
+      p.force[i] = f;
+      p.torque[i] = tq;
+    }
+  }
+  touching_pairs_ = touching;
+  max_overlap_ratio_ = worst;
+}
+
+} // namespace tamp::engine

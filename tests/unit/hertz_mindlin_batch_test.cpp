@@ -1,0 +1,143 @@
+// The batched Hertz-Mindlin kernel against the law's own function: for random contacts (sticking,
+// sliding, fresh and rotated springs, approaching and separating), both Coulomb limits and the
+// tensile clip, every output must have the scalar path's bits.
+#include <cstring>
+#include <gtest/gtest.h>
+
+#include "contact/effective.hpp"
+#include "contact/hertz_mindlin.hpp"
+#include "contact/rolling/constant_torque.hpp"
+#include "core/rng.hpp"
+#include "engine/hertz_mindlin_batch.hpp"
+
+using namespace tamp;
+using contact::HertzMindlin;
+
+namespace {
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+struct Contact {
+  Vec3 d, vi, vj, wi, wj, xi;
+  double ri, rj, mi, mj;
+};
+
+Contact random_contact(Rng& rng) {
+  Contact c;
+  c.ri = rng.uniform(2e-4, 6e-4);
+  c.rj = rng.uniform(2e-4, 6e-4);
+  c.mi = rng.uniform(1e-7, 1e-6);
+  c.mj = rng.uniform(1e-7, 1e-6);
+  const Vec3 dir{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+  const double dist = (c.ri + c.rj) * (1.0 - rng.uniform(0.0, 0.05));
+  c.d = dir * (dist / norm(dir));
+  auto vec = [&](double s) {
+    return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)};
+  };
+  c.vi = vec(0.1), c.vj = vec(0.1), c.wi = vec(200.0), c.wj = vec(200.0);
+  const double kind = rng.uniform();
+  c.xi = kind < 0.2 ? Vec3{} : vec(kind < 0.6 ? 1e-7 : 2e-5); // fresh, sticking, sliding
+  return c;
+}
+
+// The engine's scalar path (World::compute_pair_forces) for one contact.
+struct Reference {
+  Vec3 force_on_j, torque_i, torque_j, xi;
+  double fn, ratio;
+};
+
+Reference scalar_path(const HertzMindlin::Params& p, const Contact& c, double dt) {
+  const double rsum = c.ri + c.rj;
+  const double dist = std::sqrt(norm2(c.d));
+  const Vec3 n = c.d * (1.0 / dist);
+  const double overlap = rsum - dist;
+  const Vec3 arm_i = (c.ri - 0.5 * overlap) * n;
+  const Vec3 arm_j = -(c.rj - 0.5 * overlap) * n;
+  const Vec3 v_rel = (c.vj + cross(c.wj, arm_j)) - (c.vi + cross(c.wi, arm_i));
+  const double vn = dot(v_rel, n);
+  contact::Kinematics kin;
+  kin.overlap = overlap;
+  kin.overlap_rate = -vn;
+  kin.normal = n;
+  kin.v_tangential = v_rel - vn * n;
+  kin.r_eff = c.ri * c.rj / rsum;
+  kin.m_eff = c.mi * c.mj / (c.mi + c.mj);
+  kin.dt = dt;
+  const auto [f, next] = contact::evaluate(p, HertzMindlin::State{c.xi}, kin);
+  Reference r;
+  r.force_on_j = f.normal * n + f.tangential;
+  r.fn = f.normal;
+  r.xi = next.xi;
+  r.torque_i = cross(arm_i, -r.force_on_j) + contact::rolling_torque(0.0, 0, 0, {}, 0, dt);
+  r.torque_j = cross(arm_j, r.force_on_j) + contact::rolling_torque(0.0, 0, 0, {}, 0, dt);
+  r.ratio = overlap / kin.r_eff;
+  return r;
+}
+
+void check_batch(const HertzMindlin::Params& p, std::uint64_t seed) {
+  Rng rng(seed);
+  const double dt = 2.5e-6;
+  engine::HertzMindlinBatch b;
+  std::vector<Contact> contacts;
+  b.size = 53; // not a multiple of any vector width: the remainder loop too
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const Contact c = random_contact(rng);
+    contacts.push_back(c);
+    b.dx[q] = c.d.x, b.dy[q] = c.d.y, b.dz[q] = c.d.z;
+    b.ri[q] = c.ri, b.rj[q] = c.rj, b.mi[q] = c.mi, b.mj[q] = c.mj;
+    b.vix[q] = c.vi.x, b.viy[q] = c.vi.y, b.viz[q] = c.vi.z;
+    b.vjx[q] = c.vj.x, b.vjy[q] = c.vj.y, b.vjz[q] = c.vj.z;
+    b.wix[q] = c.wi.x, b.wiy[q] = c.wi.y, b.wiz[q] = c.wi.z;
+    b.wjx[q] = c.wj.x, b.wjy[q] = c.wj.y, b.wjz[q] = c.wj.z;
+    b.xix[q] = c.xi.x, b.xiy[q] = c.xi.y, b.xiz[q] = c.xi.z;
+  }
+  engine::evaluate_hertz_mindlin_batch(p, dt, b);
+  int sliding = 0;
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const Reference r = scalar_path(p, contacts[q], dt);
+    const double got[] = {b.fx[q],  b.fy[q],  b.fz[q],  b.fn[q],           b.tix[q],
+                          b.tiy[q], b.tiz[q], b.tjx[q], b.tjy[q],          b.tjz[q],
+                          b.ox[q],  b.oy[q],  b.oz[q],  b.overlap_ratio[q]};
+    const double want[] = {r.force_on_j.x, r.force_on_j.y, r.force_on_j.z, r.fn,
+                           r.torque_i.x,   r.torque_i.y,   r.torque_i.z,   r.torque_j.x,
+                           r.torque_j.y,   r.torque_j.z,   r.xi.x,         r.xi.y,
+                           r.xi.z,         r.ratio};
+    for (std::size_t v = 0; v < std::size(got); ++v)
+      EXPECT_TRUE(same_bits(got[v], want[v]))
+          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    // Sliding contacts end with their spring at the Coulomb limit.
+    sliding += norm(r.xi) < norm(contacts[q].xi + Vec3{1e-12, 0, 0}) * 0.99 ? 1 : 0;
+  }
+  EXPECT_GT(sliding, 0) << "no sliding contact drawn: the test would miss that branch";
+}
+
+HertzMindlin::Params law(contact::CoulombLimit limit, bool clip) {
+  const contact::ElasticMaterial glass{1.0e8, 0.3, 2500.0};
+  HertzMindlin::Params p;
+  p.e_eff = contact::effective_youngs_modulus(glass, glass);
+  p.g_eff = contact::effective_shear_modulus(glass, glass);
+  p.beta = contact::damping_beta(0.5);
+  p.friction = 0.5;
+  p.coulomb_limit = limit;
+  p.clip_tensile = clip;
+  return p;
+}
+
+} // namespace
+
+TEST(HertzMindlinBatch, GivesTheScalarPathsBitsWithEitherCoulombLimit) {
+  for (const bool clip : {false, true}) {
+    check_batch(law(contact::CoulombLimit::total, clip), 11);
+    check_batch(law(contact::CoulombLimit::spring, clip), 12);
+  }
+}
+
+TEST(HertzMindlinBatch, AnEmptyBatchWritesNothing) {
+  engine::HertzMindlinBatch b;
+  b.size = 0;
+  b.fx[0] = 123.0;
+  engine::evaluate_hertz_mindlin_batch(law(contact::CoulombLimit::total, false), 1e-6, b);
+  EXPECT_EQ(b.fx[0], 123.0);
+}
