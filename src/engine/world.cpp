@@ -500,8 +500,7 @@ void World::gather_forces() {
 void World::compute_forces() {
   if (needs_rebuild()) rebuild_neighbours();
   if (uniform_pair_model_ >= 0 && !reference_only_) { // sets force = gravity + pair forces
-    compute_pair_forces_batched(std::get<contact::HertzMindlin::Params>(
-        models_[static_cast<std::size_t>(uniform_pair_model_)].law));
+    compute_pair_forces_batched();
   } else {
     compute_pair_forces();
     gather_forces(); // sets force = gravity + pair forces

@@ -127,9 +127,9 @@ private:
   void apply_order(const std::vector<std::uint32_t>& order);
   bool needs_rebuild() const;
   void compute_pair_forces();
-  // The batched Hertz-Mindlin path of compute_pair_forces (engine/hertz_mindlin_batch.hpp), for
-  // a bed whose particle pairs all have one Hertz-Mindlin law without rolling friction.
-  void compute_pair_forces_batched(const contact::HertzMindlin::Params& law);
+  // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
+  // whose particle pairs all have one law.
+  void compute_pair_forces_batched();
   // The one law of every particle pair, or -1: set at each neighbour-list build.
   void find_uniform_pair_model();
   int uniform_pair_model_ = -1;

@@ -1,12 +1,16 @@
-// The fast path of the particle-pair forces: contacts gathered into batches and evaluated by the
-// batched Hertz-Mindlin kernel, with the same results, bit for bit, as the scalar path in
-// world.cpp.
+// The fast path of the particle-pair forces, for a bed whose particle pairs all have one law:
+// touching pairs gathered into batches, evaluated by the batched Hertz-Mindlin kernel or by the
+// batched kinematics and the law's own function, and added to the particles as each thread goes.
+// The results are the scalar path's (world.cpp), bit for bit.
 #include <algorithm>
 #include <cassert>
 #include <omp.h>
+#include <type_traits>
 #include <variant>
 
-#include "engine/hertz_mindlin_batch.hpp"
+#include "contact/rolling/constant_torque.hpp"
+
+#include "engine/pair_batch.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
@@ -23,6 +27,59 @@ inline contact::HertzMindlin::State& spring_of(contact::LawState& s) noexcept {
   if (s.index() != 0) __builtin_unreachable();
   return *std::get_if<0>(&s);
 }
+
+// Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
+// output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
+// was pulled beyond its range (it gets no force).
+template <std::size_t I>
+void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
+                  ContactStore& c, const ParticleStore& p, double dt, std::uint8_t* opened) {
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
+    contact::Kinematics kin;
+    kin.overlap = b.overlap[q];
+    kin.overlap_rate = b.overlap_rate[q];
+    kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
+    kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
+    kin.r_eff = b.r_eff[q];
+    kin.m_eff = b.m_eff[q];
+    kin.dt = dt;
+    const contact::ContactForce f = contact::detail::commit_alternative<I>(model, c.state[k], kin);
+    opened[q] = kin.overlap <= 0.0 && !contact::still_bonded(c.state[k]);
+    const Vec3 fj = f.normal * kin.normal + f.tangential;
+    b.fx[q] = fj.x, b.fy[q] = fj.y, b.fz[q] = fj.z;
+    b.fn[q] = f.normal;
+    const Vec3 ti = cross(Vec3{b.aix[q], b.aiy[q], b.aiz[q]}, -fj) +
+                    contact::rolling_torque(model.rolling_friction, f.normal, p.radius[i],
+                                            p.omega[i], p.inertia[i], dt);
+    const Vec3 tj = cross(Vec3{b.ajx[q], b.ajy[q], b.ajz[q]}, fj) +
+                    contact::rolling_torque(model.rolling_friction, f.normal, p.radius[j],
+                                            p.omega[j], p.inertia[j], dt);
+    b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
+    b.tjx[q] = tj.x, b.tjy[q] = tj.y, b.tjz[q] = tj.z;
+  }
+}
+
+void evaluate_any_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
+                      ContactStore& c, const ParticleStore& p, double dt, std::uint8_t* opened) {
+  static_assert(std::variant_size_v<contact::Law> == 7, "add the new law to this switch");
+  switch (model.law.index()) {
+  case 0:
+    return evaluate_law<0>(model, b, slot, c, p, dt, opened);
+  case 1:
+    return evaluate_law<1>(model, b, slot, c, p, dt, opened);
+  case 2:
+    return evaluate_law<2>(model, b, slot, c, p, dt, opened);
+  case 3:
+    return evaluate_law<3>(model, b, slot, c, p, dt, opened);
+  case 4:
+    return evaluate_law<4>(model, b, slot, c, p, dt, opened);
+  case 5:
+    return evaluate_law<5>(model, b, slot, c, p, dt, opened);
+  default:
+    return evaluate_law<6>(model, b, slot, c, p, dt, opened);
+  }
+}
 } // namespace
 
 void World::find_uniform_pair_model() {
@@ -37,11 +94,7 @@ void World::find_uniform_pair_model() {
       if (common >= 0 && m != common) return; // two laws among the particles
       common = m;
     }
-  if (common < 0) return;
-  const contact::ContactModel& model = models_[static_cast<std::size_t>(common)];
-  if (std::holds_alternative<contact::HertzMindlin::Params>(model.law) &&
-      model.rolling_friction == 0.0 && !model.acts_beyond_contact())
-    uniform_pair_model_ = common;
+  uniform_pair_model_ = common;
 }
 
 void World::mark_shared_particles(int threads, std::size_t batches) {
@@ -55,7 +108,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
   constexpr std::size_t kTouchingWeight = 4;
   std::vector<std::size_t> work(batches, 0);
   for (std::size_t k = 0; k < c.size(); ++k)
-    work[k / HertzMindlinBatch::kCapacity] += 1 + (c.touching[k] ? kTouchingWeight - 1 : 0);
+    work[k / PairBatch::kCapacity] += 1 + (c.touching[k] ? kTouchingWeight - 1 : 0);
   std::size_t total = 0;
   for (const std::size_t w : work) total += w;
   if (thread_share_.size() != t_count)
@@ -89,7 +142,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
   batch_work_ = std::move(work);
   // The thread of a pair: the last range that starts at or before its batch.
   auto thread_of = [&](std::uint32_t pair) {
-    const std::size_t b = pair / HertzMindlinBatch::kCapacity;
+    const std::size_t b = pair / PairBatch::kCapacity;
     return std::upper_bound(thread_first_batch_.begin(), thread_first_batch_.end() - 1, b) -
            thread_first_batch_.begin();
   };
@@ -108,13 +161,18 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
   shared_threads_ = threads;
 }
 
-void World::compute_pair_forces_batched(const contact::HertzMindlin::Params& law) {
+void World::compute_pair_forces_batched() {
+  const contact::ContactModel& model = models_[static_cast<std::size_t>(uniform_pair_model_)];
+  const auto* hertz_mindlin = std::get_if<contact::HertzMindlin::Params>(&model.law);
+  // The whole of Hertz-Mindlin in one kernel, without rolling friction; any other law (and
+  // Hertz-Mindlin with it) through the kinematics kernel and the law's own function.
+  const bool hm_kernel = hertz_mindlin && model.rolling_friction == 0.0;
+  const bool cohesive = model.acts_beyond_contact();
   auto& p = particles;
   auto& c = contacts_;
   const std::size_t n_particles = p.size();
   const std::size_t np = c.size();
-  const std::size_t batches =
-      (np + HertzMindlinBatch::kCapacity - 1) / HertzMindlinBatch::kCapacity;
+  const std::size_t batches = (np + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   const double dt = settings_.dt;
   const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
@@ -134,56 +192,83 @@ void World::compute_pair_forces_batched(const contact::HertzMindlin::Params& law
         p.force[i] = p.mass[i] * g;
         p.torque[i] = {};
       }
-    HertzMindlinBatch batch; // per thread, on its stack
-    std::uint32_t slot[HertzMindlinBatch::kCapacity];
+    PairBatch batch; // per thread, on its stack
+    std::uint32_t slot[PairBatch::kCapacity];
+    std::uint8_t opened[PairBatch::kCapacity] = {};
     const std::size_t first_batch = thread_first_batch_[t], end_batch = thread_first_batch_[t + 1];
     const double started = omp_get_wtime();
     double done = 0.0;
     for (std::size_t block = first_batch; block < end_batch; ++block) {
       done += static_cast<double>(batch_work_[block]);
-      const std::size_t end = std::min(np, (block + 1) * HertzMindlinBatch::kCapacity);
+      const std::size_t end = std::min(np, (block + 1) * PairBatch::kCapacity);
       // Which pairs touch, without a branch on it (half the candidates do not: a branch would
       // be mispredicted half the time); pairs that have just come apart are opened, their
       // slots zeroed.
-      std::size_t n = 0;
-      for (std::size_t k = block * HertzMindlinBatch::kCapacity; k < end; ++k) {
-        const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
-        const Vec3 d = settings_.periodic.image(p.x[j] - p.x[i]);
-        const double rsum = p.radius[i] + p.radius[j];
-        const bool now = !(norm2(d) >= rsum * rsum); // as the scalar path: NaN counts as touching
-        batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
-        batch.ri[n] = p.radius[i], batch.rj[n] = p.radius[j];
-        slot[n] = static_cast<std::uint32_t>(k);
-        n += now ? 1 : 0;
-        if (!now & (c.touching[k] != 0)) {
+      // (Two copies of the loop: a run-time test of cohesion in it cost 8 %.)
+      auto select = [&](auto holds_apart) {
+        std::size_t n = 0;
+        for (std::size_t k = block * PairBatch::kCapacity; k < end; ++k) {
+          const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
+          const Vec3 d = settings_.periodic.image(p.x[j] - p.x[i]);
+          const double rsum = p.radius[i] + p.radius[j];
+          // As the scalar path: NaN counts as touching, and a cohesive contact holds on apart.
+          bool now = !(norm2(d) >= rsum * rsum);
+          if constexpr (decltype(holds_apart)::value) now = now || c.touching[k] != 0;
+          batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
+          batch.ri[n] = p.radius[i], batch.rj[n] = p.radius[j];
+          slot[n] = static_cast<std::uint32_t>(k);
+          n += now ? 1 : 0;
+          if (!now & (c.touching[k] != 0)) {
+            c.touching[k] = 0;
+            c.state[k] = {};
+            c.force_on_j[k] = {};
+            c.torque_i[k] = {};
+            c.torque_j[k] = {};
+            c.normal_force[k] = 0.0;
+          }
+        }
+        return n;
+      };
+      const std::size_t n = cohesive ? select(std::true_type{}) : select(std::false_type{});
+      // The rest of the touching pairs' kinematics (and Hertz-Mindlin's springs).
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
+        batch.mi[q] = p.mass[i], batch.mj[q] = p.mass[j];
+        batch.vix[q] = p.v[i].x, batch.viy[q] = p.v[i].y, batch.viz[q] = p.v[i].z;
+        batch.vjx[q] = p.v[j].x, batch.vjy[q] = p.v[j].y, batch.vjz[q] = p.v[j].z;
+        batch.wix[q] = p.omega[i].x, batch.wiy[q] = p.omega[i].y, batch.wiz[q] = p.omega[i].z;
+        batch.wjx[q] = p.omega[j].x, batch.wjy[q] = p.omega[j].y, batch.wjz[q] = p.omega[j].z;
+        if (hm_kernel) {
+          const Vec3 xi = spring_of(c.state[k]).xi;
+          batch.xix[q] = xi.x, batch.xiy[q] = xi.y, batch.xiz[q] = xi.z;
+        }
+      }
+      batch.size = n;
+      if (hm_kernel) {
+        evaluate_hertz_mindlin_batch(*hertz_mindlin, dt, batch);
+      } else {
+        compute_batch_kinematics(batch);
+        evaluate_any_law(model, batch, slot, c, p, dt, opened);
+      }
+      std::size_t broken = 0;
+      // Store the results; add them to the particles this thread owns, in pair order.
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
+        worst = std::max(worst, batch.overlap_ratio[q]);
+        if (opened[q]) { // a cohesive contact pulled beyond its range: open, no force
           c.touching[k] = 0;
           c.state[k] = {};
           c.force_on_j[k] = {};
           c.torque_i[k] = {};
           c.torque_j[k] = {};
           c.normal_force[k] = 0.0;
+          ++broken;
+          continue;
         }
-      }
-      // The rest of the touching pairs' kinematics and springs.
-      for (std::size_t q = 0; q < n; ++q) {
-        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-        const Vec3 xi = spring_of(c.state[k]).xi;
-        batch.mi[q] = p.mass[i], batch.mj[q] = p.mass[j];
-        batch.vix[q] = p.v[i].x, batch.viy[q] = p.v[i].y, batch.viz[q] = p.v[i].z;
-        batch.vjx[q] = p.v[j].x, batch.vjy[q] = p.v[j].y, batch.vjz[q] = p.v[j].z;
-        batch.wix[q] = p.omega[i].x, batch.wiy[q] = p.omega[i].y, batch.wiz[q] = p.omega[i].z;
-        batch.wjx[q] = p.omega[j].x, batch.wjy[q] = p.omega[j].y, batch.wjz[q] = p.omega[j].z;
-        batch.xix[q] = xi.x, batch.xiy[q] = xi.y, batch.xiz[q] = xi.z;
-      }
-      batch.size = n;
-      evaluate_hertz_mindlin_batch(law, dt, batch);
-      // Store the results; add them to the particles this thread owns, in pair order.
-      for (std::size_t q = 0; q < n; ++q) {
-        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
         const Vec3 fj{batch.fx[q], batch.fy[q], batch.fz[q]};
         const Vec3 ti{batch.tix[q], batch.tiy[q], batch.tiz[q]};
         const Vec3 tj{batch.tjx[q], batch.tjy[q], batch.tjz[q]};
-        spring_of(c.state[k]).xi = {batch.ox[q], batch.oy[q], batch.oz[q]};
+        if (hm_kernel) spring_of(c.state[k]).xi = {batch.ox[q], batch.oy[q], batch.oz[q]};
         c.touching[k] = 1;
         c.force_on_j[k] = fj;
         c.normal_force[k] = batch.fn[q];
@@ -199,9 +284,8 @@ void World::compute_pair_forces_batched(const contact::HertzMindlin::Params& law
           p.force[j] += fj;
           p.torque[j] += tj;
         }
-        worst = std::max(worst, batch.overlap_ratio[q]);
       }
-      touching += n;
+      touching += n - broken;
     }
     thread_seconds_[t] += omp_get_wtime() - started;
     thread_work_[t] += done;

@@ -192,11 +192,10 @@ TEST(DieCompactionEngine, AnExistingOutputDirectoryIsNotOverwritten) {
   EXPECT_TRUE(fs::exists(dir / "precious.txt"));
 }
 
-// The engine's fast paths (the batched Hertz-Mindlin pairs, the walls' reach lists, the threads
-// adding forces as they go) against its scalar reference loops on one thread: fill, settle and
-// press must end with the same bits.
-TEST(DieCompactionEngine, FastPathsGiveTheReferenceBits) {
-  const io::Model model = io::load_case(kCase);
+// The engine's fast paths (batched pairs, the walls' reach lists, the threads adding forces as
+// they go) against its scalar reference loops on one thread: fill, settle and press must end with
+// the same bits.
+void expect_fast_paths_give_the_reference_bits(const io::Model& model) {
   test::StageRunner fast(model), reference(model);
   reference.world.use_reference_paths(true);
   const int threads = omp_get_max_threads();
@@ -221,4 +220,22 @@ TEST(DieCompactionEngine, FastPathsGiveTheReferenceBits) {
     EXPECT_EQ(fast.world.walls[w].force, reference.world.walls[w].force) << w;
     EXPECT_EQ(fast.world.walls[w].contacts, reference.world.walls[w].contacts) << w;
   }
+}
+
+// Hertz-Mindlin without rolling friction: the whole-law kernel.
+TEST(DieCompactionEngine, FastPathsGiveTheReferenceBits) {
+  expect_fast_paths_give_the_reference_bits(io::load_case(kCase));
+}
+
+// A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists.
+TEST(DieCompactionEngine, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
+  std::string text = test::read_text(kCase);
+  text = test::replaced(text, "count = 400", "count = 200");
+  text = test::replaced(
+      text, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0",
+      "normal = \"jkr\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.01\n"
+      "jkr = { surface_energy = \"0.005 J/m2\" }");
+  const fs::path file = fs::path(testing::TempDir()) / "tamp_fast_jkr.toml";
+  std::ofstream(file) << text;
+  expect_fast_paths_give_the_reference_bits(io::load_case(file.string()));
 }

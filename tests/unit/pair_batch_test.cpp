@@ -8,7 +8,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "contact/rolling/constant_torque.hpp"
 #include "core/rng.hpp"
-#include "engine/hertz_mindlin_batch.hpp"
+#include "engine/pair_batch.hpp"
 
 using namespace tamp;
 using contact::HertzMindlin;
@@ -79,7 +79,7 @@ Reference scalar_path(const HertzMindlin::Params& p, const Contact& c, double dt
 void check_batch(const HertzMindlin::Params& p, std::uint64_t seed) {
   Rng rng(seed);
   const double dt = 2.5e-6;
-  engine::HertzMindlinBatch b;
+  engine::PairBatch b;
   std::vector<Contact> contacts;
   b.size = 53; // not a multiple of any vector width: the remainder loop too
   for (std::size_t q = 0; q < b.size; ++q) {
@@ -127,15 +127,15 @@ HertzMindlin::Params law(contact::CoulombLimit limit, bool clip) {
 
 } // namespace
 
-TEST(HertzMindlinBatch, GivesTheScalarPathsBitsWithEitherCoulombLimit) {
+TEST(PairBatch, GivesTheScalarPathsBitsWithEitherCoulombLimit) {
   for (const bool clip : {false, true}) {
     check_batch(law(contact::CoulombLimit::total, clip), 11);
     check_batch(law(contact::CoulombLimit::spring, clip), 12);
   }
 }
 
-TEST(HertzMindlinBatch, AnEmptyBatchWritesNothing) {
-  engine::HertzMindlinBatch b;
+TEST(PairBatch, AnEmptyBatchWritesNothing) {
+  engine::PairBatch b;
   b.size = 0;
   b.fx[0] = 123.0;
   engine::evaluate_hertz_mindlin_batch(law(contact::CoulombLimit::total, false), 1e-6, b);

@@ -1,4 +1,4 @@
-#include "engine/hertz_mindlin_batch.hpp"
+#include "engine/pair_batch.hpp"
 
 #include <cmath>
 
@@ -9,40 +9,54 @@ namespace {
 using contact::CoulombLimit;
 using contact::HertzMindlin;
 
+// The kinematics of contact q, as World::compute_pair_forces computes them.
+struct Kinematics {
+  double nx, ny, nz, overlap, aix, aiy, aiz, ajx, ajy, ajz, vn, vtx, vty, vtz, r_eff, m_eff;
+};
+
+[[gnu::always_inline]] inline Kinematics kinematics(const PairBatch& b, std::size_t q) noexcept {
+  Kinematics k;
+  const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
+  const double ri = b.ri[q], rj = b.rj[q];
+  const double rsum = ri + rj;
+  const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double inv = 1.0 / dist;
+  k.nx = dx * inv, k.ny = dy * inv, k.nz = dz * inv;
+  k.overlap = rsum - dist;
+  const double li = ri - 0.5 * k.overlap, lj = -(rj - 0.5 * k.overlap);
+  k.aix = li * k.nx, k.aiy = li * k.ny, k.aiz = li * k.nz; // arm of i
+  k.ajx = lj * k.nx, k.ajy = lj * k.ny, k.ajz = lj * k.nz; // arm of j
+  const double wix = b.wix[q], wiy = b.wiy[q], wiz = b.wiz[q];
+  const double wjx = b.wjx[q], wjy = b.wjy[q], wjz = b.wjz[q];
+  const double vjcx = b.vjx[q] + (wjy * k.ajz - wjz * k.ajy);
+  const double vjcy = b.vjy[q] + (wjz * k.ajx - wjx * k.ajz);
+  const double vjcz = b.vjz[q] + (wjx * k.ajy - wjy * k.ajx);
+  const double vicx = b.vix[q] + (wiy * k.aiz - wiz * k.aiy);
+  const double vicy = b.viy[q] + (wiz * k.aix - wix * k.aiz);
+  const double vicz = b.viz[q] + (wix * k.aiy - wiy * k.aix);
+  const double vrx = vjcx - vicx, vry = vjcy - vicy, vrz = vjcz - vicz;
+  k.vn = vrx * k.nx + vry * k.ny + vrz * k.nz;
+  k.vtx = vrx - k.nx * k.vn, k.vty = vry - k.ny * k.vn, k.vtz = vrz - k.nz * k.vn;
+  k.r_eff = ri * rj / rsum;
+  const double mi = b.mi[q], mj = b.mj[q];
+  k.m_eff = mi * mj / (mi + mj);
+  return k;
+}
+
 // One pass over the batch. Every line mirrors World::compute_pair_forces, HertzMindlin's
 // evaluate() and tangential_spring() (the same products and sums in the same order; a branch
 // becomes a select), so the bits are theirs.
 template <CoulombLimit Mode, bool Clip>
 [[gnu::always_inline]] inline void batch_pass(const HertzMindlin::Params& p, double dt,
-                                              HertzMindlinBatch& b) noexcept {
+                                              PairBatch& b) noexcept {
   const double e_eff = p.e_eff, g_eff = p.g_eff, beta = p.beta, friction = p.friction;
   const std::size_t count = b.size;
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
-    const double dx = b.dx[q], dy = b.dy[q], dz = b.dz[q];
-    const double ri = b.ri[q], rj = b.rj[q];
-    const double rsum = ri + rj;
-    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-    const double overlap = rsum - dist;
-    const double li = ri - 0.5 * overlap, lj = -(rj - 0.5 * overlap);
-    const double aix = li * nx, aiy = li * ny, aiz = li * nz; // arm of i
-    const double ajx = lj * nx, ajy = lj * ny, ajz = lj * nz; // arm of j
-    const double wix = b.wix[q], wiy = b.wiy[q], wiz = b.wiz[q];
-    const double wjx = b.wjx[q], wjy = b.wjy[q], wjz = b.wjz[q];
-    const double vjcx = b.vjx[q] + (wjy * ajz - wjz * ajy);
-    const double vjcy = b.vjy[q] + (wjz * ajx - wjx * ajz);
-    const double vjcz = b.vjz[q] + (wjx * ajy - wjy * ajx);
-    const double vicx = b.vix[q] + (wiy * aiz - wiz * aiy);
-    const double vicy = b.viy[q] + (wiz * aix - wix * aiz);
-    const double vicz = b.viz[q] + (wix * aiy - wiy * aix);
-    const double vrx = vjcx - vicx, vry = vjcy - vicy, vrz = vjcz - vicz;
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
-    const double r_eff = ri * rj / rsum;
-    const double mi = b.mi[q], mj = b.mj[q];
-    const double m_eff = mi * mj / (mi + mj);
+    const Kinematics k = kinematics(b, q);
+    const double nx = k.nx, ny = k.ny, nz = k.nz, overlap = k.overlap, vn = k.vn;
+    const double aix = k.aix, aiy = k.aiy, aiz = k.aiz, ajx = k.ajx, ajy = k.ajy, ajz = k.ajz;
+    const double vtx = k.vtx, vty = k.vty, vtz = k.vtz, r_eff = k.r_eff, m_eff = k.m_eff;
     b.overlap_ratio[q] = overlap / r_eff;
 
     // The law (contact/hertz_mindlin.hpp).
@@ -130,7 +144,7 @@ template <CoulombLimit Mode, bool Clip>
 [[gnu::target_clones("avx512f", "avx2", "default")]]
 #endif
 void evaluate_hertz_mindlin_batch(const HertzMindlin::Params& params, double dt,
-                                  HertzMindlinBatch& batch) noexcept {
+                                  PairBatch& batch) noexcept {
   const bool spring = params.coulomb_limit == CoulombLimit::spring;
   if (spring && params.clip_tensile)
     batch_pass<CoulombLimit::spring, true>(params, dt, batch);
@@ -140,6 +154,25 @@ void evaluate_hertz_mindlin_batch(const HertzMindlin::Params& params, double dt,
     batch_pass<CoulombLimit::total, true>(params, dt, batch);
   else
     batch_pass<CoulombLimit::total, false>(params, dt, batch);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void compute_batch_kinematics(PairBatch& b) noexcept {
+  const std::size_t count = b.size;
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const Kinematics k = kinematics(b, q);
+    b.nx[q] = k.nx, b.ny[q] = k.ny, b.nz[q] = k.nz;
+    b.overlap[q] = k.overlap;
+    b.overlap_rate[q] = -k.vn;
+    b.aix[q] = k.aix, b.aiy[q] = k.aiy, b.aiz[q] = k.aiz;
+    b.ajx[q] = k.ajx, b.ajy[q] = k.ajy, b.ajz[q] = k.ajz;
+    b.vtx[q] = k.vtx, b.vty[q] = k.vty, b.vtz[q] = k.vtz;
+    b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+    b.overlap_ratio[q] = k.overlap / k.r_eff;
+  }
 }
 
 } // namespace tamp::engine

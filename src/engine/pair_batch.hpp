@@ -1,0 +1,57 @@
+#pragma once
+// Touching particle pairs gathered into a batch, as a structure of arrays, so that the compiler
+// evaluates several contacts per instruction (SSE2: 2, AVX2: 4, AVX-512: 8 doubles).
+//
+// Two kernels: Hertz-Mindlin in full (kinematics, law, spring, torques), and the kinematics alone
+// for every other law, which the engine then passes contact by contact to the law's own function.
+// Both are written branch-free: every operation is the scalar path's (World::compute_pair_forces,
+// the laws' evaluate(), tangential_spring()), in the same order and without contraction into
+// fused multiply-adds, so a batch gives the scalar path's bits exactly (tests/unit/
+// pair_batch_test.cpp, and the die benchmark's punch force). The scalar path stays the reference.
+#include <cstddef>
+#include <cstdint>
+
+#include "contact/hertz_mindlin.hpp"
+
+namespace tamp::engine {
+
+struct PairBatch {
+  static constexpr std::size_t kCapacity = 64; // ~30 KiB of arrays: stays in the L1 cache
+  std::size_t size = 0;
+
+  // In, per contact: j's position less i's (nearest image), radii, masses, velocities, spins, and
+  // (Hertz-Mindlin) the stored tangential spring.
+  alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity];
+  alignas(64) double ri[kCapacity], rj[kCapacity], mi[kCapacity], mj[kCapacity];
+  alignas(64) double vix[kCapacity], viy[kCapacity], viz[kCapacity];
+  alignas(64) double vjx[kCapacity], vjy[kCapacity], vjz[kCapacity];
+  alignas(64) double wix[kCapacity], wiy[kCapacity], wiz[kCapacity];
+  alignas(64) double wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];
+  alignas(64) double xix[kCapacity], xiy[kCapacity], xiz[kCapacity];
+
+  // Out of both kernels: overlap / R*, and the arms from each centre to the contact point.
+  alignas(64) double overlap_ratio[kCapacity];
+  alignas(64) double aix[kCapacity], aiy[kCapacity], aiz[kCapacity];
+  alignas(64) double ajx[kCapacity], ajy[kCapacity], ajz[kCapacity];
+  // Out of the kinematics kernel: what a law sees (contact/kinematics.hpp).
+  alignas(64) double nx[kCapacity], ny[kCapacity], nz[kCapacity];
+  alignas(64) double overlap[kCapacity], overlap_rate[kCapacity];
+  alignas(64) double vtx[kCapacity], vty[kCapacity], vtz[kCapacity];
+  alignas(64) double r_eff[kCapacity], m_eff[kCapacity];
+  // Out of the Hertz-Mindlin kernel: the force on j, its normal part, the torques on i and j, and
+  // the new spring.
+  alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity], fn[kCapacity];
+  alignas(64) double tix[kCapacity], tiy[kCapacity], tiz[kCapacity];
+  alignas(64) double tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
+  alignas(64) double ox[kCapacity], oy[kCapacity], oz[kCapacity];
+};
+
+// Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,
+// without rolling friction.
+void evaluate_hertz_mindlin_batch(const contact::HertzMindlin::Params& params, double dt,
+                                  PairBatch& batch) noexcept;
+
+// The kinematics of contacts 0 .. batch.size-1, for any law.
+void compute_batch_kinematics(PairBatch& batch) noexcept;
+
+} // namespace tamp::engine
