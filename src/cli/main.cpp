@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fstream>
 
+#include "cli/case_benchmark.hpp"
 #include "cli/peer_benchmark.hpp"
 #include "core/diagnostics.hpp"
 #include "io/case_file.hpp"
@@ -107,12 +108,18 @@ int main(int argc, char** argv) {
   plot->add_option("outdir", plot_dir, "the run's output directory")->required();
 
   tamp::cli::BenchOptions bench_opts;
-  auto* bench =
-      app.add_subcommand("bench", "the reference die-compaction benchmark of shared/peers");
-  bench
-      ->add_option("--pack", bench_opts.pack,
-                   "PREFIX of dump2pack.py output (PREFIX.data, PREFIX.vars)")
-      ->required();
+  std::string bench_case;
+  std::vector<std::string> bench_sets;
+  auto* bench = app.add_subcommand(
+      "bench", "the reference die-compaction benchmark of shared/peers (--pack), or a case's "
+               "stages timed one by one (--case)");
+  auto* bench_pack = bench->add_option("--pack", bench_opts.pack,
+                                       "PREFIX of dump2pack.py output (PREFIX.data, PREFIX.vars)");
+  auto* bench_case_opt =
+      bench->add_option("--case", bench_case, "a case file: time its stages, without outputs")
+          ->check(CLI::ExistingFile);
+  bench_pack->excludes(bench_case_opt);
+  bench->add_option("--set", bench_sets, "with --case: KEY=VALUE, as for tamp run");
   bench->add_option("--threads", bench_opts.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   bench->add_option("--steps", bench_opts.timed_steps, "timed compaction steps")
       ->check(CLI::PositiveNumber);
@@ -169,7 +176,30 @@ int main(int argc, char** argv) {
       if (std::system(cmd.c_str()) != 0) throw tamp::RunError("the plot script failed: " + cmd);
       return 0;
     }
+    if (*bench && !bench_case.empty()) {
+      const auto r = tamp::cli::run_case_benchmark(bench_case, bench_sets, bench_opts.threads);
+      fmt::print("tamp bench: {} with {} particles on {} thread(s)\n", bench_case, r.particles,
+                 bench_opts.threads);
+      fmt::print("  {:<10} {:>9} {:>9} {:>17} {:>14} {:>20}\n", "stage", "steps", "seconds",
+                 "particle-steps/s", "mean contacts", "ns per contact-step");
+      for (const auto& t : r.stages)
+        fmt::print("  {:<10} {:>9} {:>9.3f} {:>17.4g} {:>14.1f} {:>20.2f}\n", t.name, t.steps,
+                   t.seconds, t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step);
+      fmt::print("  peak memory {:.1f} MiB, {:.0f} bytes per particle\n",
+                 static_cast<double>(r.peak_bytes) / 1048576.0,
+                 static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
+      for (const auto& t : r.stages)
+        fmt::print("RESULT code=tamp case={} stage={} N={} threads={} steps={} seconds={:.6g} "
+                   "psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} peak_bytes={}\n",
+                   bench_case, t.name, r.particles, bench_opts.threads, t.steps, t.seconds,
+                   t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step,
+                   r.peak_bytes);
+      return 0;
+    }
     if (*bench) {
+      if (bench_opts.pack.empty())
+        throw tamp::RunError(
+            "tamp bench needs --pack PREFIX (the peers' benchmark) or --case FILE");
       const auto r = tamp::cli::run_peer_benchmark(bench_opts);
       fmt::print("tamp bench: N = {}, threads = {}, law = {}, {} timed steps in {:.3f} s\n",
                  r.particles, bench_opts.threads, bench_opts.law, bench_opts.timed_steps,
@@ -177,10 +207,15 @@ int main(int argc, char** argv) {
       fmt::print("  particle-steps/s = {:.4g}, punch force = {:.4g} N, particle contacts = {}\n",
                  r.particle_steps_per_second, r.punch_force, r.contacts);
       fmt::print(
+          "  {:.2f} ns per contact-step; peak memory {:.1f} MiB, {:.0f} bytes per particle\n",
+          r.ns_per_contact_step, static_cast<double>(r.peak_bytes) / 1048576.0,
+          static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
+      fmt::print(
           "RESULT code=tamp N={} threads={} steps={} seconds={:.6g} psps={:.6g} Fpunch_N={:.8g} "
-          "contacts={} zpunch={:.8g}\n",
+          "contacts={} zpunch={:.8g} ns_per_contact_step={:.6g} peak_bytes={}\n",
           r.particles, bench_opts.threads, bench_opts.timed_steps, r.seconds,
-          r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z);
+          r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z, r.ns_per_contact_step,
+          r.peak_bytes);
       return 0;
     }
   } catch (const tamp::process::Stopped& e) {

@@ -7,6 +7,7 @@
 #include <omp.h>
 #include <sstream>
 
+#include "cli/peak_memory.hpp"
 #include "contact/effective.hpp"
 #include "core/diagnostics.hpp"
 #include "engine/world.hpp"
@@ -160,7 +161,13 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   down.velocity = -vars.at("vp");
   world.walls[ip].set_motion(down, world.time());
   const auto t0 = std::chrono::steady_clock::now();
-  for (long s = 0; s < o.timed_steps; ++s) world.step();
+  double contact_steps = 0.0;
+  for (long s = 0; s < o.timed_steps; ++s) {
+    world.step();
+    double contacts = static_cast<double>(world.touching_pairs());
+    for (const auto& w : world.walls) contacts += static_cast<double>(w.contacts);
+    contact_steps += contacts;
+  }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   BenchResult r;
@@ -171,6 +178,8 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   r.punch_force = world.walls[ip].force.z;
   r.contacts = world.touching_pairs();
   r.punch_z = world.walls[ip].point.z;
+  r.ns_per_contact_step = 1e9 * secs / contact_steps;
+  r.peak_bytes = peak_resident_bytes();
   return r;
 }
 

@@ -22,6 +22,8 @@ struct BenchResult {
   double punch_force = 0.0; // z-force of the particles on the punch [N]
   std::size_t contacts = 0; // particle-particle contacts at the last step
   double punch_z = 0.0;
+  double ns_per_contact_step = 0.0; // timed seconds per (particle pair + wall) contact and step
+  std::size_t peak_bytes = 0;       // peak resident memory of the process
 };
 
 BenchResult run_peer_benchmark(const BenchOptions& options);

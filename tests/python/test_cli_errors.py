@@ -54,6 +54,30 @@ checked += 1
 if r.returncode != 2 or "cannot open" not in r.stderr:
     failures.append(f"missing case file: exit {r.returncode}, stderr {r.stderr.strip()}")
 
+# `tamp bench`: one of --pack and --case; a broken case is reported as by `tamp run`; a small case
+# is timed stage by stage.
+r = run("bench")
+checked += 1
+if r.returncode == 0 or "--pack" not in r.stderr or "--case" not in r.stderr:
+    failures.append(f"bench without a benchmark: exit {r.returncode}, stderr {r.stderr.strip()}")
+some_bad = sorted(bad_dir.glob("*.toml"))[0]
+r = run("bench", "--case", str(some_bad))
+checked += 1
+if r.returncode != 2 or str(some_bad) not in r.stderr:
+    failures.append(f"bench of a broken case: exit {r.returncode}, stderr {r.stderr.strip()}")
+small = bad_dir.parent / "small_die.toml"
+r = run("bench", "--case", str(small), "--set", "powder.count=150", "--set",
+        "process[2].target_pressure=\"0.05 MPa\"", "--set", "process[3].duration=\"0.2 ms\"")
+checked += 1
+stages = {m.group(1): (int(m.group(2)), float(m.group(3)), float(m.group(4)))
+          for m in re.finditer(r"stage=(\w+) N=150 threads=1 steps=(\d+) seconds=\S+ psps=(\S+) "
+                               r"contacts=(\S+)", r.stdout)}
+if r.returncode != 0 or set(stages) != {"fill", "settle", "press", "hold", "release"} or \
+        any(stages[s][0] <= 0 or stages[s][1] <= 0 or stages[s][2] <= 0
+            for s in ("settle", "press", "hold")):
+    failures.append(f"bench of a small case: exit {r.returncode}, stages {stages}, "
+                    f"stderr {r.stderr.strip()}")
+
 for f in failures:
     print("FAIL", f)
 print(f"{checked - len(failures)} passed, {len(failures)} failed")
