@@ -53,17 +53,19 @@ for rep in $(seq 1 "$REPEATS"); do
           tamp)
             line=$(OMP_PROC_BIND=true "$root/build/release/tamp" bench --pack "$WORK/pack/pack_$t" --threads "$np" | grep RESULT)
             psps=$(sed -E 's/.*psps=([^ ]+).*/\1/' <<< "$line")
+            mem=$(sed -E 's/.*peak_bytes=([^ ]+).*/\1/' <<< "$line")
             ;;
           liggghts | lammps)
             line=$(RUNDIR="$WORK/runs" "$P/run_compaction.sh" "$code" "$WORK/pack/pack_$t" "$np" "${code}_${t}_np${np}_r${rep}" | grep '^RESULT' | tail -1)
             log="$WORK/runs/log.${code}_${t}_np${np}_r${rep}"
             loop=$(grep "^Loop time" "$log" | tail -1 | awk '{print $4}')
             psps=$(python3 -c "print($n * 10000 / $loop)")
+            mem=0
             ;;
         esac
         force=$(sed -E 's/.*Fpunch_N=([^ ]+).*/\1/' <<< "$line")
         contacts=$(sed -E 's/.*contacts=([^ ]+).*/\1/' <<< "$line")
-        printf '%s %s %s %s %s %s\n' "$code" "$n" "$np" "$psps" "$force" "$contacts" | tee -a "$results"
+        printf '%s %s %s %s %s %s %s\n' "$code" "$n" "$np" "$psps" "$force" "$contacts" "$mem" | tee -a "$results"
       done
     done
   done
@@ -74,14 +76,15 @@ python3 - "$results" <<'PY'
 import sys, collections
 rows = [l.split() for l in open(sys.argv[1]) if l.strip()]
 best = collections.defaultdict(list)
-for code, n, np, psps, f, c in rows:
-    best[(int(n), int(np), code)].append((float(psps), float(f), int(float(c))))
-print(f"{'N':>8} {'thr/ranks':>9} {'code':>9} {'particle-steps/s':>17} {'x LIGGGHTS':>10} {'punch force N':>14} {'contacts':>9}")
+for code, n, np, psps, f, c, mem in rows:
+    best[(int(n), int(np), code)].append((float(psps), float(f), int(float(c)), int(mem)))
+print(f"{'N':>8} {'thr/ranks':>9} {'code':>9} {'particle-steps/s':>17} {'x LIGGGHTS':>10} {'punch force N':>14} {'contacts':>9} {'peak B/particle':>15}")
 for (n, np, code) in sorted(best):
     v = best[(n, np, code)]
     psps = max(x[0] for x in v)
     ref = best.get((n, np, "liggghts"))
     ratio = psps / max(x[0] for x in ref) if ref else float("nan")
-    print(f"{n:>8} {np:>9} {code:>9} {psps:>17.3e} {ratio:>10.2f} {v[-1][1]:>14.4g} {v[-1][2]:>9}")
+    mem = f"{v[-1][3] / n:.0f}" if v[-1][3] else "-"
+    print(f"{n:>8} {np:>9} {code:>9} {psps:>17.3e} {ratio:>10.2f} {v[-1][1]:>14.4g} {v[-1][2]:>9} {mem:>15}")
 print("(best of the repeats; forces and contacts of the last repeat)")
 PY
