@@ -27,6 +27,26 @@ struct ContactStore {
 
   std::size_t size() const noexcept { return pairs.size(); }
 
+  struct Sums {
+    Vec3 force, torque;
+  };
+  // Particle p's force and torque from its pairs' stored results: `force` (its gravity), then
+  // every pair in pair order, as the bits of every path require.
+  Sums sums_of(std::uint32_t p, Vec3 force) const noexcept {
+    Vec3 torque{};
+    for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
+      const std::uint32_t entry = pair_of[e], k = entry >> 1;
+      if (entry & 1u) {
+        force += force_on_j[k];
+        torque += torque_j[k];
+      } else {
+        force -= force_on_j[k];
+        torque += torque_i[k];
+      }
+    }
+    return {force, torque};
+  }
+
   // Replaces the candidate list, carrying over the history of pairs present in both lists.
   void rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles);
   // Particles were re-numbered (new_of[old] = new): keeps every pair and its history, in canonical

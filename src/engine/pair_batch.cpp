@@ -2,6 +2,12 @@
 
 #include <cmath>
 
+// Clang reports an `omp simd` loop it could not vectorise (the fuzz build's coverage
+// instrumentation prevents it); the loop is still correct, only scalar.
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
+
 namespace tamp::engine {
 
 namespace {

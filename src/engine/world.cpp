@@ -480,20 +480,9 @@ void World::gather_forces() {
   const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = p.mass[i] * g;
-    Vec3 t{};
-    for (std::uint32_t q = c.offset[i]; q < c.offset[i + 1]; ++q) {
-      const std::uint32_t entry = c.pair_of[q], k = entry >> 1;
-      if (entry & 1u) {
-        f += c.force_on_j[k];
-        t += c.torque_j[k];
-      } else {
-        f -= c.force_on_j[k];
-        t += c.torque_i[k];
-      }
-    }
-    p.force[i] = f;
-    p.torque[i] = t;
+    const ContactStore::Sums sums = c.sums_of(static_cast<std::uint32_t>(i), p.mass[i] * g);
+    p.force[i] = sums.force;
+    p.torque[i] = sums.torque;
   }
 }
 

@@ -294,20 +294,9 @@ void World::compute_pair_forces_batched() {
 #pragma omp for schedule(static)
     for (std::size_t s = 0; s < shared_list_.size(); ++s) {
       const std::uint32_t i = shared_list_[s];
-      Vec3 f = p.mass[i] * g;
-      Vec3 tq{};
-      for (std::uint32_t e = c.offset[i]; e < c.offset[i + 1]; ++e) {
-        const std::uint32_t entry = c.pair_of[e], k = entry >> 1;
-        if (entry & 1u) {
-          f += c.force_on_j[k];
-          tq += c.torque_j[k];
-        } else {
-          f -= c.force_on_j[k];
-          tq += c.torque_i[k];
-        }
-      }
-      p.force[i] = f;
-      p.torque[i] = tq;
+      const ContactStore::Sums sums = c.sums_of(i, p.mass[i] * g);
+      p.force[i] = sums.force;
+      p.torque[i] = sums.torque;
     }
   }
   touching_pairs_ = touching;
