@@ -227,8 +227,9 @@ TEST(DieCompactionEngine, FastPathsGiveTheReferenceBits) {
   expect_fast_paths_give_the_reference_bits(io::load_case(kCase));
 }
 
-// A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists.
-TEST(DieCompactionEngine, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
+// A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists
+// (Release only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
   std::string text = test::read_text(kCase);
   text = test::replaced(text, "count = 400", "count = 200");
   text = test::replaced(
