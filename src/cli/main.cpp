@@ -11,6 +11,7 @@
 #include "cli/peer_benchmark.hpp"
 #include "core/diagnostics.hpp"
 #include "io/case_file.hpp"
+#include "io/lammps_export.hpp"
 #include "process/contact_lab.hpp"
 #include "process/simulation.hpp"
 #include "process/sweep.hpp"
@@ -101,6 +102,16 @@ int main(int argc, char** argv) {
   lab->add_option("--out", lab_out, "CSV file (one row per step)")->required();
   lab->add_option("--plot", lab_plot, "also draw the force-overlap curve to this PNG");
 
+  std::string export_case, export_out, export_table = "contact_lammps.csv";
+  auto* export_lammps = app.add_subcommand(
+      "export-lammps", "write a LAMMPS input deck (pair_style tamp, docs/lammps.md) of the case's "
+                       "[contact_test]: the same contact in both engines");
+  export_lammps->add_option("case", export_case, "case file with a [contact_test] section")
+      ->required();
+  export_lammps->add_option("--out", export_out, "the LAMMPS input deck to write")->required();
+  export_lammps->add_option("--table", export_table,
+                            "the CSV the deck writes when LAMMPS runs it (overlap, forces)");
+
   std::string plot_dir;
   auto* plot = app.add_subcommand(
       "plot", "draw a run's figures (compaction curve, Heckel plot, pressures and bed height "
@@ -163,6 +174,16 @@ int main(int argc, char** argv) {
                         lab_out, lab_plot);
         if (std::system(cmd.c_str()) != 0) throw tamp::RunError("the plot script failed: " + cmd);
       }
+      return 0;
+    }
+    if (*export_lammps) {
+      const auto model = tamp::io::load_case(export_case);
+      const std::string deck = tamp::io::lammps_contact_test_deck(model, export_case, export_table);
+      std::ofstream out(export_out);
+      if (!out || !(out << deck))
+        throw tamp::RunError(fmt::format("cannot write '{}'", export_out));
+      fmt::print("tamp export-lammps: the [contact_test] of {} as a LAMMPS deck in {}\n",
+                 export_case, export_out);
       return 0;
     }
     if (*plot) {

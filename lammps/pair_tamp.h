@@ -1,0 +1,51 @@
+#pragma once
+// pair_style tamp: tamp's contact laws inside LAMMPS (docs/lammps.md).
+//
+//   pair_style tamp CASE.toml
+//   pair_coeff * * MATERIAL_1 ... MATERIAL_N   (the tamp material of each atom type)
+//
+// The laws and their parameters come from the case file's [materials] and [[contacts]], resolved
+// and validated by tamp's own parser, so a case runs with the same physics in both engines. Each
+// contact's history (the law's State) lives in LAMMPS' neighbour history (fix NEIGH_HISTORY), and
+// the contact geometry, the force and the torques are computed exactly as tamp's engine does
+// (src/engine/world.cpp): normal from i to j, lever arms to the middle of the overlap, EDEM's
+// rolling friction on each body.
+#include <vector>
+
+#include "contact/contact_model.hpp"
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+class PairTamp : public Pair {
+public:
+  // Doubles of history per contact: the largest State of any law (Storakers: 8). Every State
+  // starts with its tangential spring xi (3 doubles), the one part that changes sign when the
+  // contact is seen from the other atom.
+  static constexpr int kHistory = 8;
+
+  explicit PairTamp(LAMMPS* instance);
+  ~PairTamp() override;
+  void compute(int eflag, int vflag) override;
+  void settings(int narg, char** arg) override;
+  void coeff(int narg, char** arg) override;
+  void init_style() override;
+  double init_one(int i, int j) override;
+  void transfer_history(double* source, double* target) override;
+  double atom2cut(int i) override;
+  double radii2cut(double r1, double r2) override;
+
+private:
+  void allocate();
+  const tamp::contact::ContactModel& model_of(int itype, int jtype) const;
+
+  std::vector<std::string> material_names_;
+  std::vector<tamp::contact::ContactModel> models_;
+  std::vector<int> model_of_materials_; // materials^2
+  std::vector<int> material_of_type_;   // by atom type, 1-based
+  double largest_range_ = 0.0; // how far a cohesive contact reaches beyond touching [m], at most
+  bool any_cohesive_ = false;
+  class FixNeighHistory* fix_history_ = nullptr;
+};
+
+} // namespace LAMMPS_NS

@@ -1,0 +1,30 @@
+// tamp_lammps: LAMMPS with tamp's styles, for a LAMMPS without the PLUGIN package (Debian's
+// lammps 20220106). It links the distribution's liblammps, registers pair_style tamp into the
+// instance's style table before any input is read, and then runs the input like `lmp`:
+//   tamp_lammps -in deck.lmp [any other LAMMPS command-line option]
+//   mpirun -np 2 tamp_lammps -in deck.lmp
+#include <mpi.h>
+
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "pair_tamp.h"
+
+using namespace LAMMPS_NS;
+
+namespace {
+Pair* create_pair_tamp(LAMMPS* lmp) {
+  return new PairTamp(lmp);
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  {
+    LAMMPS lmp(argc, argv, MPI_COMM_WORLD);
+    (*lmp.force->pair_map)["tamp"] = &create_pair_tamp;
+    lmp.input->file();
+  }
+  MPI_Finalize();
+  return 0;
+}

@@ -1,0 +1,26 @@
+// The plugin entry point: `plugin load libtamp_lammps_plugin.so` in a LAMMPS built with the PLUGIN
+// package registers pair_style tamp (docs/lammps.md).
+#include "lammpsplugin.h"
+#include "pair_tamp.h"
+#include "version.h"
+
+using namespace LAMMPS_NS;
+
+namespace {
+Pair* create_pair_tamp(LAMMPS* lmp) {
+  return new PairTamp(lmp);
+}
+} // namespace
+
+extern "C" void lammpsplugin_init(void* lmp, void* handle, void* regfunc) {
+  lammpsplugin_t plugin;
+  plugin.version = LAMMPS_VERSION;
+  plugin.style = "pair";
+  plugin.name = "tamp";
+  plugin.info = "tamp contact laws (Hertz-Mindlin, JKR, EEPA, Luding, So et al., Storakers, "
+                "tabulated) from a tamp case file";
+  plugin.author = "the tamp developers";
+  plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1*>(&create_pair_tamp);
+  plugin.handle = handle;
+  reinterpret_cast<lammpsplugin_regfunc>(regfunc)(&plugin, lmp);
+}
