@@ -30,11 +30,11 @@ endfunction()
 
 # The module for `plugin load` (LAMMPS with the PLUGIN package): LAMMPS' symbols come from the
 # executable that loads it.
-add_library(tamp_lammps_plugin MODULE pair_tamp.cpp tamp_plugin.cpp)
+add_library(tamp_lammps_plugin MODULE pair_tamp.cpp fix_tamp_wall.cpp tamp_plugin.cpp)
 tamp_lammps_target(tamp_lammps_plugin)
 
 # The driver for a LAMMPS without PLUGIN (Debian's): liblammps plus the styles, registered.
-add_executable(tamp_lammps tamp_lammps.cpp pair_tamp.cpp)
+add_executable(tamp_lammps tamp_lammps.cpp pair_tamp.cpp fix_tamp_wall.cpp)
 tamp_lammps_target(tamp_lammps)
 target_link_libraries(tamp_lammps PRIVATE ${LAMMPS_LIBRARY})
 
@@ -48,3 +48,10 @@ add_test(NAME lammps.contact_curves
                  ${TAMP_REFERENCE_BINARY} $<TARGET_FILE:tamp_lammps> ${PROJECT_SOURCE_DIR}/examples
                  ${CMAKE_CURRENT_BINARY_DIR}/contact_curves)
 set_tests_properties(lammps.contact_curves PROPERTIES LABELS lammps TIMEOUT 300)
+
+# The EEPA die press in LAMMPS (fix tamp/wall, `tamp export-lammps`) on 1 and 2 MPI ranks against
+# tamp's engine.
+add_test(NAME lammps.die_press
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/lammps/test_die_press.py
+                 ${TAMP_REFERENCE_BINARY} $<TARGET_FILE:tamp_lammps> ${CMAKE_CURRENT_BINARY_DIR}/die_press)
+set_tests_properties(lammps.die_press PROPERTIES LABELS lammps TIMEOUT 600)

@@ -42,27 +42,6 @@ static_assert(fits_history<contact::HertzMindlin>() && fits_history<contact::Lud
               fits_history<contact::SoEquilibrium>() && fits_history<contact::Storakers>() &&
               fits_history<contact::Tabulated>());
 
-struct Evaluated {
-  contact::ContactForce force;
-  bool bonded = true; // false once a cohesive contact has broken
-};
-
-// One contact through its law: the State is read from the history slot and, outside the setup
-// pass of a run (which must not advance any history), written back.
-Evaluated evaluate_in_history(const contact::ContactModel& m, double* history,
-                              const contact::Kinematics& k, bool commit) {
-  return std::visit(
-      [&](const auto& p) -> Evaluated {
-        using State = typename std::decay_t<decltype(p)>::Law::State;
-        State s;
-        std::memcpy(static_cast<void*>(&s), history, sizeof(State));
-        const auto [f, next] = evaluate(p, s, k);
-        if (commit) std::memcpy(history, &next, sizeof(State));
-        return {f, contact::still_bonded(contact::LawState{next})};
-      },
-      m.law);
-}
-
 Vec3 vec(const double* a) {
   return {a[0], a[1], a[2]};
 }
@@ -74,6 +53,22 @@ void subtract(double* a, const Vec3& b) {
 }
 
 } // namespace
+
+// One contact through its law: the State is read from the history slot and, outside the setup
+// pass of a run (which must not advance any history), written back.
+PairTamp::Evaluated PairTamp::evaluate_in_history(const contact::ContactModel& m, double* history,
+                                                  const contact::Kinematics& k, bool commit) {
+  return std::visit(
+      [&](const auto& p) -> Evaluated {
+        using State = typename std::decay_t<decltype(p)>::Law::State;
+        State s;
+        std::memcpy(static_cast<void*>(&s), history, sizeof(State));
+        const auto [f, next] = evaluate(p, s, k);
+        if (commit) std::memcpy(history, &next, sizeof(State));
+        return {f, contact::still_bonded(contact::LawState{next})};
+      },
+      m.law);
+}
 
 PairTamp::PairTamp(LAMMPS* instance) : Pair(instance) {
   single_enable = 0;
@@ -143,6 +138,18 @@ const contact::ContactModel& PairTamp::model_of(int itype, int jtype) const {
   const auto a = static_cast<std::size_t>(material_of_type_[itype]);
   const auto b = static_cast<std::size_t>(material_of_type_[jtype]);
   return models_[static_cast<std::size_t>(model_of_materials_[a * nm + b])];
+}
+
+int PairTamp::material_index(const std::string& name) const {
+  const auto it = std::find(material_names_.begin(), material_names_.end(), name);
+  return it == material_names_.end() ? -1 : static_cast<int>(it - material_names_.begin());
+}
+
+const contact::ContactModel* PairTamp::model_with(int itype, int material) const {
+  const auto nm = material_names_.size();
+  const auto a = static_cast<std::size_t>(material_of_type_[itype]);
+  const int m = model_of_materials_[a * nm + static_cast<std::size_t>(material)];
+  return m < 0 ? nullptr : &models_[static_cast<std::size_t>(m)];
 }
 
 void PairTamp::init_style() {

@@ -10,6 +10,7 @@
 // the contact geometry, the force and the torques are computed exactly as tamp's engine does
 // (src/engine/world.cpp): normal from i to j, lever arms to the middle of the overlap, EDEM's
 // rolling friction on each body.
+#include <string>
 #include <vector>
 
 #include "contact/contact_model.hpp"
@@ -24,6 +25,15 @@ public:
   // contact is seen from the other atom.
   static constexpr int kHistory = 8;
 
+  // One contact through its law, its State read from (and, if commit, written back to) a
+  // history slot of kHistory doubles. Shared with fix tamp/wall.
+  struct Evaluated {
+    tamp::contact::ContactForce force;
+    bool bonded = true; // false once a cohesive contact has broken
+  };
+  static Evaluated evaluate_in_history(const tamp::contact::ContactModel& m, double* history,
+                                       const tamp::contact::Kinematics& k, bool commit);
+
   explicit PairTamp(LAMMPS* instance);
   ~PairTamp() override;
   void compute(int eflag, int vflag) override;
@@ -34,6 +44,12 @@ public:
   void transfer_history(double* source, double* target) override;
   double atom2cut(int i) override;
   double radii2cut(double r1, double r2) override;
+
+  // For fix tamp/wall: the index of a material of the case (-1 if it has none of that name), and
+  // the law between an atom type and a material (nullptr without a [[contacts]] entry).
+  int material_index(const std::string& name) const;
+  const tamp::contact::ContactModel* model_with(int itype, int material) const;
+  const std::vector<std::string>& material_names() const { return material_names_; }
 
 private:
   void allocate();

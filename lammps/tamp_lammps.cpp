@@ -1,13 +1,16 @@
 // tamp_lammps: LAMMPS with tamp's styles, for a LAMMPS without the PLUGIN package (Debian's
-// lammps 20220106). It links the distribution's liblammps, registers pair_style tamp into the
-// instance's style table before any input is read, and then runs the input like `lmp`:
+// lammps 20220106). It links the distribution's liblammps, registers pair_style tamp and fix
+// tamp/wall into the instance's style table before any input is read, and then runs the input like
+// `lmp`:
 //   tamp_lammps -in deck.lmp [any other LAMMPS command-line option]
 //   mpirun -np 2 tamp_lammps -in deck.lmp
 #include <mpi.h>
 
+#include "fix_tamp_wall.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
+#include "modify.h"
 #include "pair_tamp.h"
 
 using namespace LAMMPS_NS;
@@ -16,6 +19,9 @@ namespace {
 Pair* create_pair_tamp(LAMMPS* lmp) {
   return new PairTamp(lmp);
 }
+Fix* create_fix_tamp_wall(LAMMPS* lmp, int narg, char** arg) {
+  return new FixTampWall(lmp, narg, arg);
+}
 } // namespace
 
 int main(int argc, char** argv) {
@@ -23,6 +29,7 @@ int main(int argc, char** argv) {
   {
     LAMMPS lmp(argc, argv, MPI_COMM_WORLD);
     (*lmp.force->pair_map)["tamp"] = &create_pair_tamp;
+    (*lmp.modify->fix_map)["tamp/wall"] = &create_fix_tamp_wall;
     lmp.input->file();
   }
   MPI_Finalize();

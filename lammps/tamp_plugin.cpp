@@ -1,5 +1,6 @@
 // The plugin entry point: `plugin load libtamp_lammps_plugin.so` in a LAMMPS built with the PLUGIN
-// package registers pair_style tamp (docs/lammps.md).
+// package registers pair_style tamp and fix tamp/wall (docs/lammps.md).
+#include "fix_tamp_wall.h"
 #include "lammpsplugin.h"
 #include "pair_tamp.h"
 #include "version.h"
@@ -9,6 +10,9 @@ using namespace LAMMPS_NS;
 namespace {
 Pair* create_pair_tamp(LAMMPS* lmp) {
   return new PairTamp(lmp);
+}
+Fix* create_fix_tamp_wall(LAMMPS* lmp, int narg, char** arg) {
+  return new FixTampWall(lmp, narg, arg);
 }
 } // namespace
 
@@ -22,5 +26,11 @@ extern "C" void lammpsplugin_init(void* lmp, void* handle, void* regfunc) {
   plugin.author = "the tamp developers";
   plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1*>(&create_pair_tamp);
   plugin.handle = handle;
+  reinterpret_cast<lammpsplugin_regfunc>(regfunc)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "tamp/wall";
+  plugin.info = "die walls (plane, cylinder) with tamp's contact laws";
+  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2*>(&create_fix_tamp_wall);
   reinterpret_cast<lammpsplugin_regfunc>(regfunc)(&plugin, lmp);
 }

@@ -102,15 +102,19 @@ int main(int argc, char** argv) {
   lab->add_option("--out", lab_out, "CSV file (one row per step)")->required();
   lab->add_option("--plot", lab_plot, "also draw the force-overlap curve to this PNG");
 
-  std::string export_case, export_out, export_table = "contact_lammps.csv";
+  std::string export_case, export_out, export_table = "lammps_table.csv";
   auto* export_lammps = app.add_subcommand(
-      "export-lammps", "write a LAMMPS input deck (pair_style tamp, docs/lammps.md) of the case's "
-                       "[contact_test]: the same contact in both engines");
+      "export-lammps", "write a LAMMPS input deck (pair_style tamp, fix tamp/wall: "
+                       "docs/lammps.md) of the die case or of its [contact_test]");
   export_lammps->add_option("case", export_case, "case file with a [contact_test] section")
       ->required();
   export_lammps->add_option("--out", export_out, "the LAMMPS input deck to write")->required();
   export_lammps->add_option("--table", export_table,
-                            "the CSV the deck writes when LAMMPS runs it (overlap, forces)");
+                            "the CSV the deck writes when LAMMPS runs it (overlap and forces, or "
+                            "the punch's position and force)");
+  bool export_contact_test = false;
+  export_lammps->add_flag("--contact-test", export_contact_test,
+                          "the [contact_test] (two atoms) instead of the die case");
 
   std::string plot_dir;
   auto* plot = app.add_subcommand(
@@ -178,7 +182,9 @@ int main(int argc, char** argv) {
     }
     if (*export_lammps) {
       const auto model = tamp::io::load_case(export_case);
-      const std::string deck = tamp::io::lammps_contact_test_deck(model, export_case, export_table);
+      const std::string deck =
+          export_contact_test ? tamp::io::lammps_contact_test_deck(model, export_case, export_table)
+                              : tamp::io::lammps_die_deck(model, export_case, export_table);
       std::ofstream out(export_out);
       if (!out || !(out << deck))
         throw tamp::RunError(fmt::format("cannot write '{}'", export_out));

@@ -114,4 +114,88 @@ std::string lammps_contact_test_deck(const Model& model, const std::string& case
   return deck;
 }
 
+std::string lammps_die_deck(const Model& model, const std::string& case_path,
+                            const std::string& table) {
+  const Die& die = model.die;
+  const Powder& powder = model.powder;
+  if (powder.packing.empty())
+    throw RunError("export-lammps: the die case needs its particles from powder.packing_file (a "
+                   "LAMMPS data file); a fill stage is not exported");
+  if (die.periodic_box) throw RunError("export-lammps: a periodic box is not exported yet");
+  if (model.simulation.mass_scaling != 1.0 || model.simulation.velocity_cap > 0.0)
+    throw RunError("export-lammps: mass scaling and velocity caps are not exported");
+  const Material& punch = model.materials[die.punch_material];
+  const Material& wall = model.materials[die.wall_material];
+  const Material& grains = model.materials[powder.material];
+  double top = -1e300, largest = 0.0;
+  for (const auto& p : powder.packing) {
+    top = std::max(top, p.x.z + 0.5 * p.diameter);
+    largest = std::max(largest, p.diameter);
+  }
+  const Vec3 g = model.simulation.gravity;
+  const double g_norm = std::sqrt(dot(g, g));
+  const double skin = model.simulation.skin > 0.0 ? model.simulation.skin : 0.1 * largest;
+
+  std::string deck =
+      fmt::format("# Written by tamp export-lammps from {case}: its die, packing and press.\n"
+                  "# Run: tamp_lammps -in THIS_FILE, or mpirun -np N tamp_lammps -in THIS_FILE.\n"
+                  "units si\n"
+                  "atom_style sphere\n"
+                  "atom_modify map array\n"
+                  "boundary f f f\n"
+                  "comm_modify vel yes\n"
+                  "read_data {packing}\n"
+                  "set type * density {rho:.17g}\n"
+                  "pair_style tamp {case}\n"
+                  "pair_coeff * * {grains}\n"
+                  "neighbor {skin:.9g} bin\n"
+                  "neigh_modify delay 0 every 1 check yes\n"
+                  "timestep {dt:.17g}\n"
+                  "fix integrate all nve/sphere\n",
+                  fmt::arg("case", std::filesystem::absolute(case_path).string()),
+                  fmt::arg("packing", std::filesystem::absolute(powder.packing_file).string()),
+                  fmt::arg("rho", grains.elastic.density), fmt::arg("grains", grains.name),
+                  fmt::arg("skin", skin), fmt::arg("dt", model.simulation.dt));
+  if (g_norm > 0.0)
+    deck += fmt::format("fix gravity all gravity {:.17g} vector {:.17g} {:.17g} {:.17g}\n", g_norm,
+                        g.x / g_norm, g.y / g_norm, g.z / g_norm);
+  deck += fmt::format("fix lower all tamp/wall {} plane 0 up\n"
+                      "fix die all tamp/wall {} cylinder {:.17g} {:.17g}\n",
+                      punch.name, wall.name, die.radius, die.height);
+  double upper_z = die.upper_punch_z.value_or(die.height);
+  bool header = false;
+  for (std::size_t k = 0; k < model.stages.size(); ++k) {
+    const auto* press = std::get_if<PressStage>(&model.stages[k].spec);
+    if (!press)
+      throw RunError(fmt::format("export-lammps: stage {} ({}) is not exported yet: only press "
+                                 "stages at a constant speed to a target position",
+                                 k + 1, model.stages[k].name));
+    if (!press->velocity || !press->target_position || press->servo_response_time ||
+        !press->profile.empty() || press->punch != "upper")
+      throw RunError(fmt::format("export-lammps: press stage {} must move the upper punch at a "
+                                 "constant velocity to a target_position to be exported",
+                                 k + 1));
+    upper_z = std::min(upper_z, top + press->start_gap); // tamp starts the punch above the bed
+    const double v = *press->velocity;
+    const auto steps = static_cast<long long>(
+        std::ceil((upper_z - *press->target_position) / (v * model.simulation.dt)));
+    deck += fmt::format("# stage {k}: press at {v:.9g} m/s from {z:.9g} m to {to:.9g} m\n"
+                        "fix upper all tamp/wall {punch} plane {z:.17g} down velocity {mv:.17g}\n"
+                        "variable upper_z equal {z:.17g}-{v:.17g}*{dt:.17g}*elapsed\n"
+                        "variable upper_force equal f_upper[3]\n",
+                        fmt::arg("k", k + 1), fmt::arg("v", v), fmt::arg("z", upper_z),
+                        fmt::arg("to", *press->target_position), fmt::arg("punch", punch.name),
+                        fmt::arg("mv", -v), fmt::arg("dt", model.simulation.dt));
+    if (!header) {
+      deck += fmt::format("fix table all print 1 \"${{upper_z}},${{upper_force}}\" file {} "
+                          "screen no title \"upper_punch_z_m,upper_punch_force_N\"\n",
+                          table);
+      header = true;
+    }
+    deck += fmt::format("thermo 1000\nrun {} post no\nunfix upper\n", steps);
+    upper_z = *press->target_position;
+  }
+  return deck;
+}
+
 } // namespace tamp::io

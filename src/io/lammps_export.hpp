@@ -15,4 +15,14 @@ namespace tamp::io {
 std::string lammps_contact_test_deck(const Model& model, const std::string& case_path,
                                      const std::string& table);
 
+// The die case as a LAMMPS deck: its packing (powder.packing_file, itself a LAMMPS data file) read
+// as it is, the die's cylinder and both punch faces as fix tamp/wall, gravity, velocity Verlet
+// (nve/sphere) at the case's time step, and each press stage at a constant speed to its target
+// position, its punch starting just above the bed (start_gap) as tamp starts it. Each step's time
+// [s], upper punch position [m] and force of the bed on it [N] go to `table` as CSV.
+// Throws RunError for what the deck cannot express yet (another stage, a servo or a profile, a
+// periodic box, mass scaling).
+std::string lammps_die_deck(const Model& model, const std::string& case_path,
+                            const std::string& table);
+
 } // namespace tamp::io

@@ -49,7 +49,7 @@ def main():
         case = examples / name
         d = work / law
         d.mkdir(exist_ok=True)
-        run([tamp, "export-lammps", case, "--out", "deck.lmp", "--table", "lammps.csv"], d)
+        run([tamp, "export-lammps", case, "--contact-test", "--out", "deck.lmp", "--table", "lammps.csv"], d)
         run([tamp_lammps, "-in", "deck.lmp", "-log", "none", "-screen", "none"], d)
         run([tamp, "contact", case, "--out", "tamp.csv"], d)
         ref = read(d / "tamp.csv", ["overlap_m", "normal_force_N", "tangential_force_N"])

@@ -56,7 +56,7 @@ if r.returncode != 2 or "cannot open" not in r.stderr:
 
 # `tamp export-lammps` of a case without a [contact_test], and of a sphere-wall test: a clear
 # refusal (an error exit, no crash), no deck.
-r = run("export-lammps", str(bad_dir.parent / "small_die.toml"), "--out", str(work / "no.lmp"))
+r = run("export-lammps", str(bad_dir.parent / "small_die.toml"), "--contact-test", "--out", str(work / "no.lmp"))
 checked += 1
 if r.returncode <= 0 or "[contact_test]" not in r.stderr or (work / "no.lmp").exists():
     failures.append(f"export-lammps without a contact test: exit {r.returncode}, stderr {r.stderr.strip()}")
@@ -64,7 +64,7 @@ wall_case = work / "wall_contact.toml"
 wall_case.write_text((bad_dir.parent / "small_die.toml").read_text() +
                      '\n[contact_test]\npair = ["powder", "steel"]\ngeometry = "sphere-wall"\n'
                      'path = [{ overlap = "1 um", rate = "1 mm/s" }]\n')
-r = run("export-lammps", str(wall_case), "--out", str(work / "wall.lmp"))
+r = run("export-lammps", str(wall_case), "--contact-test", "--out", str(work / "wall.lmp"))
 checked += 1
 if r.returncode <= 0 or "sphere-wall" not in r.stderr or (work / "wall.lmp").exists():
     failures.append(f"export-lammps of a sphere-wall test: exit {r.returncode}, stderr {r.stderr.strip()}")
