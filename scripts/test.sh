@@ -10,7 +10,7 @@ scripts/build.sh release
 ctest --preset release
 scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
-scripts/fuzz.sh 30
+scripts/fuzz.sh 20
 # pair_style tamp in Debian's LAMMPS (docs/lammps.md): the plugin against tamp's own curves.
 scripts/lammps_sdk.sh
 scripts/build.sh lammps

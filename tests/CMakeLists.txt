@@ -38,6 +38,9 @@ endforeach()
 # tests/system/checkpoint_test.cpp). The outputs' run and its figures too: the sanitizer build
 # writes the same files in the system tests' whole runs (tests/system/die_compaction_test.cpp).
 set_tests_properties(python.checkpoint python.outputs PROPERTIES LABELS "cli;slow")
+# The broken case files: Release only too (30 s under the sanitizers, for CI time). The parser runs
+# under AddressSanitizer and UBSan in the fuzzer (scripts/fuzz.sh), on far more inputs.
+set_tests_properties(python.cli_errors PROPERTIES LABELS "cli;slow")
 
 # Every example is run as a smoke test (Release only: they are full runs).
 file(GLOB TAMP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.toml)

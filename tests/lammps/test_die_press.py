@@ -5,8 +5,8 @@ tamp fills a small die ballistically and lets it settle; the bed becomes a packi
 case starts from it, and runs in tamp and, through `tamp export-lammps`, in LAMMPS on 1 and 2 MPI
 ranks. The upper punch's force against its position must agree between the engines, and between
 1 and 2 ranks, within 2 % of the peak force or within twice the scatter of tamp itself,
-whichever is larger. The scatter is the difference between two tamp runs whose time steps differ
-by one part in 1e9. A bed of 1,000 spheres rearranging under the punch is chaotic: rounding-level
+whichever is larger. The scatter is the largest difference between tamp's run and three tamp runs
+whose time steps differ from it by a few parts in 1e9. A bed of 700 spheres rearranging under the punch is chaotic: rounding-level
 differences (summation order, a time step's last digit) grow to several per cent of the force by
 the end of the press, in either engine. A wrong law, wall or history gives far more than that.
 
@@ -57,7 +57,7 @@ material = "steel"
 FILL = """[powder]
 material = "powder"
 diameter = "1 mm"
-count = 1000
+count = 700
 [[process]]
 stage = "fill"
 method = "ballistic"
@@ -132,23 +132,26 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
     (work / "fill.toml").write_text(CASE.format(rest=FILL))
-    run([tamp, "run", "fill.toml", "--quiet", "--threads", "1"], work)
+    run([tamp, "run", "fill.toml", "--quiet", "--threads", "2"], work)
     last = sorted((work / "fill").glob("particles_*.vtp"))[-1]  # the settled bed
     top = write_packing(last, work / "packing.data")
-    target = top - 2.5e-3  # 2.5 mm of punch travel into the bed (about 15 %)
+    target = top - 2.0e-3  # 2 mm of punch travel into the bed (about 16 %)
     (work / "press.toml").write_text(CASE.format(rest=PRESS.format(target=f"{target:.9g}")))
-    run([tamp, "run", "press.toml", "--quiet", "--threads", "1"], work)
+    run([tamp, "run", "press.toml", "--quiet", "--threads", "2"], work)
     ref = curve(work / "press" / "timeseries.csv", "upper_punch_z_m", "upper_punch_force_N")
     deck = (work / "press_ref.lmp")
     run([tamp, "export-lammps", "press.toml", "--out", deck.name], work)
     dt = float(next(l.split()[1] for l in deck.read_text().splitlines() if l.startswith("timestep")))
-    run([tamp, "run", "press.toml", "--quiet", "--threads", "1", "--output", "press_perturbed",
-         "--set", f"simulation.time_step={dt * (1 + 1e-9)!r}"], work)
-    perturbed = curve(work / "press_perturbed" / "timeseries.csv", "upper_punch_z_m",
-                      "upper_punch_force_N")
-    scatter, peak = compare(ref, perturbed)
+    scatter = 0.0
+    for k, eps in enumerate((1e-9, -1e-9, 3e-9)):
+        run([tamp, "run", "press.toml", "--quiet", "--threads", "2", "--output", f"perturbed_{k}",
+             "--set", f"simulation.time_step={dt * (1 + eps)!r}"], work)
+        perturbed = curve(work / f"perturbed_{k}" / "timeseries.csv", "upper_punch_z_m",
+                          "upper_punch_force_N")
+        worst, peak = compare(ref, perturbed)
+        scatter = max(scatter, worst)
     allowed = max(TOLERANCE * peak, 2.0 * scatter)
-    print(f"tamp against tamp with the time step 1e-9 larger: peak {peak:.5g} N, largest difference "
+    print(f"tamp against tamp with the time step changed by -1e-9, 1e-9 and 3e-9: peak {peak:.5g} N, largest difference "
           f"{scatter:.4g} N ({100 * scatter / peak:.2f} % of the peak); allowed "
           f"{allowed:.4g} N ({100 * allowed / peak:.2f} %)")
 

@@ -222,8 +222,9 @@ void expect_fast_paths_give_the_reference_bits(const io::Model& model) {
   }
 }
 
-// Hertz-Mindlin without rolling friction: the whole-law kernel.
-TEST(DieCompactionEngine, FastPathsGiveTheReferenceBits) {
+// Hertz-Mindlin without rolling friction: the whole-law kernel. (Release only, for CI time: the
+// sanitizer build runs the fast paths in every other die test.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBits) {
   expect_fast_paths_give_the_reference_bits(io::load_case(kCase));
 }
 
