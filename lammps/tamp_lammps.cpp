@@ -6,23 +6,13 @@
 //   mpirun -np 2 tamp_lammps -in deck.lmp
 #include <mpi.h>
 
-#include "fix_tamp_wall.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
-#include "pair_tamp.h"
+#include "tamp_styles.h"
 
 using namespace LAMMPS_NS;
-
-namespace {
-Pair* create_pair_tamp(LAMMPS* lmp) {
-  return new PairTamp(lmp);
-}
-Fix* create_fix_tamp_wall(LAMMPS* lmp, int narg, char** arg) {
-  return new FixTampWall(lmp, narg, arg);
-}
-} // namespace
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);

@@ -1,20 +1,10 @@
 // The plugin entry point: `plugin load libtamp_lammps_plugin.so` in a LAMMPS built with the PLUGIN
 // package registers pair_style tamp and fix tamp/wall (docs/lammps.md).
-#include "fix_tamp_wall.h"
 #include "lammpsplugin.h"
-#include "pair_tamp.h"
+#include "tamp_styles.h"
 #include "version.h"
 
 using namespace LAMMPS_NS;
-
-namespace {
-Pair* create_pair_tamp(LAMMPS* lmp) {
-  return new PairTamp(lmp);
-}
-Fix* create_fix_tamp_wall(LAMMPS* lmp, int narg, char** arg) {
-  return new FixTampWall(lmp, narg, arg);
-}
-} // namespace
 
 extern "C" void lammpsplugin_init(void* lmp, void* handle, void* regfunc) {
   lammpsplugin_t plugin;
