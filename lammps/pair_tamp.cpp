@@ -120,24 +120,29 @@ void PairTamp::coeff(int narg, char** arg) {
                       "one tamp material name per atom type (" +
                           std::to_string(n) + " types)");
   for (int t = 1; t <= n; ++t) {
-    const auto it = std::find(material_names_.begin(), material_names_.end(), arg[1 + t]);
-    if (it == material_names_.end()) {
+    material_of_type_[t] = material_index(arg[1 + t]);
+    if (material_of_type_[t] < 0) {
       std::string known;
       for (const auto& name : material_names_) known += (known.empty() ? "" : ", ") + name;
       error->all(FLERR, std::string("pair_coeff: no material '") + arg[1 + t] +
                             "' in the case file of pair_style tamp (it has: " + known + ")");
     }
-    material_of_type_[t] = static_cast<int>(it - material_names_.begin());
   }
+  // Every pair of types needs a law: the case file must have their materials' [[contacts]].
+  for (int i = 1; i <= n; ++i)
+    for (int j = i; j <= n; ++j)
+      if (!model_with(i, material_of_type_[j]))
+        error->all(FLERR, std::string("pair_coeff: the case file of pair_style tamp has no "
+                                      "[[contacts]] entry for the pair ['") +
+                              arg[1 + i] + "', '" + arg[1 + j] + "'] (atom types " +
+                              std::to_string(i) + " and " + std::to_string(j) + ")");
   for (int i = 1; i <= n; ++i)
     for (int j = i; j <= n; ++j) setflag[i][j] = 1;
 }
 
+// Checked in coeff(): every pair of types has a law.
 const contact::ContactModel& PairTamp::model_of(int itype, int jtype) const {
-  const auto nm = material_names_.size();
-  const auto a = static_cast<std::size_t>(material_of_type_[itype]);
-  const auto b = static_cast<std::size_t>(material_of_type_[jtype]);
-  return models_[static_cast<std::size_t>(model_of_materials_[a * nm + b])];
+  return *model_with(itype, material_of_type_[jtype]);
 }
 
 int PairTamp::material_index(const std::string& name) const {

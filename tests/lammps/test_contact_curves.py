@@ -85,6 +85,15 @@ def main():
             failures.append(f"{law}: {turns} steps differ at the path's {len(targets)} turns")
         if not worst <= RTOL * scale:
             failures.append(f"{law}: forces differ by {worst:.3g} N, more than {RTOL:g} of {scale:.6g} N")
+    # A pair of atom types whose materials have no [[contacts]] entry is refused by name.
+    d = work / "hertz_mindlin"
+    deck = (d / "deck.lmp").read_text()
+    (d / "no_law.lmp").write_text(deck.replace("create_box 1 box", "create_box 2 box")
+                                  .replace("pair_coeff * * powder", "pair_coeff * * powder steel"))
+    r = subprocess.run([str(tamp_lammps), "-in", "no_law.lmp", "-log", "none"], cwd=d,
+                       capture_output=True, text=True)
+    if r.returncode == 0 or "no [[contacts]] entry for the pair ['steel', 'steel']" not in r.stdout + r.stderr:
+        failures.append(f"a type pair without a law: exit {r.returncode}, output {(r.stdout + r.stderr)[-400:]}")
     if failures:
         sys.exit("FAIL:\n  " + "\n  ".join(failures))
     print(f"OK: pair_style tamp reproduces tamp's contact curve for all {len(CASES)} laws")
