@@ -30,11 +30,12 @@ endfunction()
 
 # The module for `plugin load` (LAMMPS with the PLUGIN package): LAMMPS' symbols come from the
 # executable that loads it.
-add_library(tamp_lammps_plugin MODULE pair_tamp.cpp fix_tamp_wall.cpp tamp_plugin.cpp)
+add_library(tamp_lammps_plugin MODULE pair_tamp.cpp fix_tamp_wall.cpp fix_tamp_carry.cpp
+            tamp_plugin.cpp)
 tamp_lammps_target(tamp_lammps_plugin)
 
 # The driver for a LAMMPS without PLUGIN (Debian's): liblammps plus the styles, registered.
-add_executable(tamp_lammps tamp_lammps.cpp pair_tamp.cpp fix_tamp_wall.cpp)
+add_executable(tamp_lammps tamp_lammps.cpp pair_tamp.cpp fix_tamp_wall.cpp fix_tamp_carry.cpp)
 tamp_lammps_target(tamp_lammps)
 target_link_libraries(tamp_lammps PRIVATE ${LAMMPS_LIBRARY})
 

@@ -1,5 +1,6 @@
 #include "fix_tamp_wall.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -8,10 +9,14 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "pair_tamp.h"
+#include "timer.h"
 #include "update.h"
 
 #include "contact/rolling/constant_torque.hpp"
+#include "core/diagnostics.hpp"
+#include "core/table1d.hpp"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -75,9 +80,10 @@ FixTampWall::FixTampWall(LAMMPS* instance, int narg, char** arg) : Fix(instance,
   wall_.set_motion(motion, t0_);
 
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 7;
   global_freq = 1;
-  extvector = 1;
+  extvector = -1; // the position and the time free are not extensive
+  extlist = new int[size_vector]{1, 1, 1, 1, 0, 0, 1};
   time_depend = 1;
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -91,7 +97,7 @@ FixTampWall::~FixTampWall() {
 }
 
 int FixTampWall::setmask() {
-  return POST_FORCE;
+  return POST_FORCE | END_OF_STEP | POST_RUN;
 }
 
 void FixTampWall::init() {
@@ -116,7 +122,12 @@ double FixTampWall::now() const {
 }
 
 void FixTampWall::setup(int) {
-  apply(false); // the setup pass of a run evaluates without advancing any history
+  // The first setup pass commits, as tamp's engine does when a wall is added; the setup pass of a
+  // later run re-evaluates the last step and must not advance any history again. With fix
+  // tamp/carry, a later run goes on from the last step's forces, this wall's among them.
+  if (!history_begun_ || modify->find_fix_by_style("^tamp/carry$") < 0) apply(!history_begun_);
+  history_begun_ = true;
+  before_step(); // before the run's first step, as tamp's stage looks before its first step
 }
 
 void FixTampWall::post_force(int) {
@@ -178,15 +189,153 @@ void FixTampWall::apply(bool commit) {
     f[i][0] -= f_wall.x, f[i][1] -= f_wall.y, f[i][2] -= f_wall.z;
     torque[i][0] += t.x, torque[i][1] += t.y, torque[i][2] += t.z;
     local_[0] += f_wall.x, local_[1] += f_wall.y, local_[2] += f_wall.z, local_[3] += 1.0;
+    local_[4] += e.force.stiffness;
   }
 }
 
-double FixTampWall::compute_vector(int n) {
-  if (!summed_) {
-    MPI_Allreduce(local_, global_, 4, MPI_DOUBLE, MPI_SUM, world);
-    summed_ = true;
+void FixTampWall::sum() {
+  if (summed_) return;
+  MPI_Allreduce(local_, global_, kSums, MPI_DOUBLE, MPI_SUM, world);
+  summed_ = true;
+}
+
+void FixTampWall::end_of_step() {
+  before_step(); // of the next step
+}
+
+void FixTampWall::post_run() {
+  if (stopped_) timer->reset_timeout();
+  stopped_ = false;
+}
+
+bool FixTampWall::stop_now() {
+  for (const Stop& s : stops_) {
+    const double q = s.quantity == 0 ? global_[2] : compute_vector(s.quantity == 1 ? 4 : 5);
+    if (s.at_least ? q >= s.value : q <= s.value) return true;
   }
-  return global_[n];
+  return false;
+}
+
+// What tamp's stage does before each step (Stage::done, src/process/stages.cpp): the clock of the
+// time without contact, the conditions that end the stage, then the servo's speed for the step.
+// A met condition ends the run before the step, through LAMMPS' timeout (as fix halt does).
+void FixTampWall::before_step() {
+  sum();
+  const double t = now();
+  if (global_[3] > 0.0)
+    free_since_ = -1.0;
+  else if (free_since_ < 0.0)
+    free_since_ = t;
+  if (stop_now()) {
+    stopped_ = true;
+    timer->force_timeout();
+    return;
+  }
+  if (!servo_.on) return;
+  // tamp's servo_punch (src/process/stages.cpp) for either punch: `into` is along the inward
+  // normal, the force into the atoms the push of the wall on them.
+  const double into_force =
+      -(global_[0] * wall_.inward.x + global_[1] * wall_.inward.y + global_[2] * wall_.inward.z);
+  const double k = global_[4];
+  const double into =
+      k > 0.0 ? (servo_.force - into_force) / (k * servo_.response_time) : servo_.max_speed;
+  engine::WallMotion m;
+  m.kind = engine::WallMotion::Kind::velocity;
+  m.velocity = wall_.inward.z * std::clamp(into, -servo_.max_speed, servo_.max_speed);
+  wall_.set_motion(std::move(m), t);
+}
+
+void FixTampWall::move(engine::WallMotion motion) {
+  wall_.set_motion(std::move(motion), now());
+  servo_.on = false;
+  stops_.clear();
+  free_since_ = -1.0;
+}
+
+int FixTampWall::modify_param(int narg, char** arg) {
+  const std::string key = arg[0];
+  const bool motion_key = key == "velocity" || key == "hold" || key == "profile" ||
+                          key == "servo" || key == "start_above_bed" || key == "stop_if";
+  if (!motion_key) return 0;
+  if (wall_.shape != engine::WallShape::plane)
+    error->all(FLERR, "fix_modify " + std::string(id) + " " + key + ": only a plane moves");
+  auto need = [&](int n, const char* usage) {
+    if (narg < n) error->all(FLERR, std::string("Illegal fix_modify tamp/wall: ") + usage);
+  };
+  if (key == "hold") {
+    move(engine::WallMotion{});
+    return 1;
+  }
+  if (key == "start_above_bed") {
+    // tamp's press stage: a punch above the bed top plus GAP starts there instead (its approach
+    // through empty space is not simulated). The bed is the atoms of the group.
+    need(2, "start_above_bed GAP");
+    const double gap = number(error, arg[1], "the gap GAP [m]");
+    double top = -1e300, all_top = -1e300;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (atom->mask[i] & groupbit) top = std::max(top, atom->x[i][2] + atom->radius[i]);
+    MPI_Allreduce(&top, &all_top, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (wall_.point.z > all_top + gap) wall_.point.z = all_top + gap;
+    move(engine::WallMotion{});
+    return 2;
+  }
+  if (key == "velocity") {
+    need(2, "velocity VZ");
+    engine::WallMotion m;
+    m.kind = engine::WallMotion::Kind::velocity;
+    m.velocity = number(error, arg[1], "the velocity VZ [m/s]");
+    move(std::move(m));
+    return 2;
+  }
+  if (key == "profile") {
+    need(2, "profile FILE");
+    tamp::Diagnostics diag;
+    const tamp::Table1D table = tamp::Table1D::read_csv(arg[1], diag);
+    if (!diag.ok())
+      error->all(FLERR, "fix_modify " + std::string(id) + " profile: " + diag.format());
+    std::vector<double> along_z; // the profile's displacement is into the atoms
+    for (const double y : table.y()) along_z.push_back(wall_.inward.z * y);
+    engine::WallMotion m;
+    m.kind = engine::WallMotion::Kind::table;
+    m.table = tamp::Table1D(table.x(), std::move(along_z));
+    move(std::move(m));
+    return 2;
+  }
+  if (key == "stop_if") {
+    need(4, "stop_if fz|z|free_time <=|>= VALUE");
+    const std::string q = arg[1], op = arg[2];
+    Stop stop;
+    stop.quantity = q == "fz" ? 0 : q == "z" ? 1 : q == "free_time" ? 2 : -1;
+    if (stop.quantity < 0 || (op != "<=" && op != ">="))
+      error->all(FLERR, "Illegal fix_modify tamp/wall: stop_if fz|z|free_time <=|>= VALUE, got " +
+                            q + " " + op);
+    stop.at_least = op == ">=";
+    stop.value = number(error, arg[3], "the stop_if VALUE (N, m or s)");
+    stops_.push_back(stop);
+    return 4;
+  }
+  need(4, "servo FORCE VMAX TAU");
+  servo_.force = number(error, arg[1], "the servo's force F [N]");
+  servo_.max_speed = number(error, arg[2], "the servo's largest speed VMAX [m/s]");
+  servo_.response_time = number(error, arg[3], "the servo's response time TAU [s]");
+  if (!(servo_.max_speed > 0.0) || !(servo_.response_time > 0.0))
+    error->all(FLERR, "fix_modify servo: VMAX and TAU must be > 0");
+  servo_.on = true;
+  return 4;
+}
+
+double FixTampWall::compute_vector(int n) {
+  sum();
+  switch (n) {
+  case 4:
+    return wall_.position();
+  case 5:
+    return free_since_ < 0.0 ? -1.0 : now() - free_since_;
+  case 6:
+    return global_[4];
+  default:
+    return global_[n];
+  }
 }
 
 void FixTampWall::grow_arrays(int nmax) {

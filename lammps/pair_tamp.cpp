@@ -54,8 +54,8 @@ void subtract(double* a, const Vec3& b) {
 
 } // namespace
 
-// One contact through its law: the State is read from the history slot and, outside the setup
-// pass of a run (which must not advance any history), written back.
+// One contact through its law: the State is read from the history slot and, if commit, written
+// back (the setup pass of a later run re-evaluates the last step and must not advance it).
 PairTamp::Evaluated PairTamp::evaluate_in_history(const contact::ContactModel& m, double* history,
                                                   const contact::Kinematics& k, bool commit) {
   return std::visit(
@@ -96,10 +96,13 @@ void PairTamp::allocate() {
 }
 
 void PairTamp::settings(int narg, char** arg) {
-  if (narg != 1)
-    error->all(FLERR, "Illegal pair_style tamp command: expected pair_style tamp CASE.toml");
+  if (narg < 1)
+    error->all(
+        FLERR,
+        "Illegal pair_style tamp command: expected pair_style tamp CASE.toml [KEY=VALUE ...]");
   try {
-    const tamp::io::Model model = tamp::io::load_case(arg[0]);
+    const tamp::io::Model model =
+        tamp::io::load_case(arg[0], std::vector<std::string>(arg + 1, arg + narg));
     material_names_.clear();
     for (const auto& m : model.materials) material_names_.push_back(m.name);
     models_ = model.models;
@@ -218,7 +221,8 @@ void PairTamp::compute(int eflag, int vflag) {
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const double dt = update->dt;
-  const bool commit = update->setupflag == 0; // the setup pass evaluates without advancing
+  const bool commit = update->setupflag == 0 || !history_begun_; // see history_begun_
+  history_begun_ = true;
 
   int** firsttouch = fix_history_->firstflag;
   double** firsthistory = fix_history_->firstvalue;

@@ -1,9 +1,11 @@
 #pragma once
 // pair_style tamp: tamp's contact laws inside LAMMPS (docs/lammps.md).
 //
-//   pair_style tamp CASE.toml
+//   pair_style tamp CASE.toml [KEY=VALUE ...]
 //   pair_coeff * * MATERIAL_1 ... MATERIAL_N   (the tamp material of each atom type)
 //
+// KEY=VALUE replaces a key of the case file as `tamp run --set` does (`contacts[0].friction=0.4`),
+// so that a deck of `tamp export-lammps --set ...` runs the case it was written for.
 // The laws and their parameters come from the case file's [materials] and [[contacts]], resolved
 // and validated by tamp's own parser, so a case runs with the same physics in both engines. Each
 // contact's history (the law's State) lives in LAMMPS' neighbour history (fix NEIGH_HISTORY), and
@@ -61,6 +63,11 @@ private:
   std::vector<int> material_of_type_;   // by atom type, 1-based
   double largest_range_ = 0.0; // how far a cohesive contact reaches beyond touching [m], at most
   bool any_cohesive_ = false;
+  // Whether a force evaluation has been committed yet. The first setup pass commits, as tamp's
+  // engine does when it first evaluates a bed: a contact present at the start has been loaded to
+  // its overlap (its largest overlap is that, not zero). Later setup passes re-evaluate the
+  // configuration of the last step and must not advance the history again.
+  bool history_begun_ = false;
   class FixNeighHistory* fix_history_ = nullptr;
 };
 

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     LAMMPS lmp(argc, argv, MPI_COMM_WORLD);
     (*lmp.force->pair_map)["tamp"] = &create_pair_tamp;
     (*lmp.modify->fix_map)["tamp/wall"] = &create_fix_tamp_wall;
+    (*lmp.modify->fix_map)["tamp/carry"] = &create_fix_tamp_carry;
     lmp.input->file();
   }
   MPI_Finalize();

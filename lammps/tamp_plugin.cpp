@@ -1,5 +1,5 @@
 // The plugin entry point: `plugin load libtamp_lammps_plugin.so` in a LAMMPS built with the PLUGIN
-// package registers pair_style tamp and fix tamp/wall (docs/lammps.md).
+// package registers pair_style tamp, fix tamp/wall and fix tamp/carry (docs/lammps.md).
 #include "lammpsplugin.h"
 #include "tamp_styles.h"
 #include "version.h"
@@ -22,5 +22,10 @@ extern "C" void lammpsplugin_init(void* lmp, void* handle, void* regfunc) {
   plugin.name = "tamp/wall";
   plugin.info = "die walls (plane, cylinder) with tamp's contact laws";
   plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2*>(&create_fix_tamp_wall);
+  reinterpret_cast<lammpsplugin_regfunc>(regfunc)(&plugin, lmp);
+
+  plugin.name = "tamp/carry";
+  plugin.info = "the last step's forces carried into the next run, as tamp's stages go on";
+  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2*>(&create_fix_tamp_carry);
   reinterpret_cast<lammpsplugin_regfunc>(regfunc)(&plugin, lmp);
 }

@@ -4,7 +4,9 @@
 # Debian's liblammps-dev ships only part of the headers (no fmt/, lammpsplugin.h, version.h,
 # fix_neigh_history.h), so the rest come from Debian's own source package of the installed
 # liblammps0, fetched from the Debian archive and checked against the checksum its .dsc gives.
-# Idempotent. The headers go to build/lammps-sdk/include (or $1).
+# Idempotent. The headers go to build/lammps-sdk/include (or $1). With LAMMPS_SOURCE_TREE=DIR, the
+# source tree itself (src/, lib/, cmake/) is also kept in DIR, to build a LAMMPS of the same
+# version with the PLUGIN package (scripts/lammps_plugin_check.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sdk=${1:-build/lammps-sdk}
@@ -26,8 +28,13 @@ fi
 # The source version of the installed library, e.g. 20220106.git7586adbb6a+ds1-2 (+b2 rebuilds
 # share their source).
 version=$(dpkg-query -W -f='${source:Version}' liblammps0)
-if [ -f "$sdk/include/.version" ] && [ "$(cat "$sdk/include/.version")" = "$version" ]; then
-  echo "lammps_sdk: headers of lammps $version present in $sdk/include"
+tree=${LAMMPS_SOURCE_TREE:-}
+have() { [ -f "$1/.version" ] && [ "$(cat "$1/.version")" = "$version" ]; }
+headers_ok=false tree_ok=true
+have "$sdk/include" && headers_ok=true
+if [ -n "$tree" ] && ! have "$tree"; then tree_ok=false; fi
+if $headers_ok && $tree_ok; then
+  echo "lammps_sdk: headers of lammps $version present in $sdk/include${tree:+, its source in $tree}"
   exit 0
 fi
 upstream=${version#*:}
@@ -46,10 +53,19 @@ if [ -z "$sum" ]; then
 fi
 curl -fsS -o "$tmp/$orig" "$pool/$orig"
 echo "$sum  $tmp/$orig" | sha256sum -c --quiet
-mkdir -p "$tmp/src"
-tar -xJf "$tmp/$orig" -C "$tmp/src" --wildcards '*/src/*.h' '*/src/fmt/*'
-rm -rf "$sdk/include"
-mkdir -p "$sdk"
-mv "$tmp"/src/*/src "$sdk/include"
-echo "$version" > "$sdk/include/.version"
-echo "lammps_sdk: headers of lammps $version in $sdk/include"
+if ! $headers_ok; then
+  mkdir -p "$tmp/src"
+  tar -xJf "$tmp/$orig" -C "$tmp/src" --wildcards '*/src/*.h' '*/src/fmt/*'
+  rm -rf "$sdk/include"
+  mkdir -p "$sdk"
+  mv "$tmp"/src/*/src "$sdk/include"
+  echo "$version" > "$sdk/include/.version"
+  echo "lammps_sdk: headers of lammps $version in $sdk/include"
+fi
+if ! $tree_ok; then
+  rm -rf "$tree"
+  mkdir -p "$tree"
+  tar -xJf "$tmp/$orig" -C "$tree" --strip-components=1 --wildcards '*/src/*' '*/lib/*' '*/cmake/*'
+  echo "$version" > "$tree/.version"
+  echo "lammps_sdk: the source of lammps $version in $tree"
+fi

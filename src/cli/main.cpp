@@ -95,23 +95,26 @@ int main(int argc, char** argv) {
   check->add_option("--set", check_sets, kSetHelp)->expected(1)->take_all();
 
   std::string lab_case, lab_out, lab_plot;
+  std::vector<std::string> lab_sets;
   auto* lab =
       app.add_subcommand("contact", "the single-contact lab: drive one contact of the case's "
                                     "[contact_test] and write its force curve");
   lab->add_option("case", lab_case, "case file with a [contact_test] section")->required();
+  lab->add_option("--set", lab_sets, kSetHelp)->expected(1)->take_all();
   lab->add_option("--out", lab_out, "CSV file (one row per step)")->required();
   lab->add_option("--plot", lab_plot, "also draw the force-overlap curve to this PNG");
 
   std::string export_case, export_out, export_table = "lammps_table.csv";
+  std::vector<std::string> export_sets;
   auto* export_lammps = app.add_subcommand(
       "export-lammps", "write a LAMMPS input deck (pair_style tamp, fix tamp/wall: "
                        "docs/lammps.md) of the die case or of its [contact_test]");
-  export_lammps->add_option("case", export_case, "case file with a [contact_test] section")
-      ->required();
+  export_lammps->add_option("case", export_case, "case file (TOML)")->required();
   export_lammps->add_option("--out", export_out, "the LAMMPS input deck to write")->required();
   export_lammps->add_option("--table", export_table,
                             "the CSV the deck writes when LAMMPS runs it (overlap and forces, or "
-                            "the punch's position and force)");
+                            "the punches' positions and forces)");
+  export_lammps->add_option("--set", export_sets, kSetHelp)->expected(1)->take_all();
   bool export_contact_test = false;
   export_lammps->add_flag("--contact-test", export_contact_test,
                           "the [contact_test] (two atoms) instead of the die case");
@@ -162,7 +165,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*lab) {
-      const auto model = tamp::io::load_case(lab_case);
+      const auto model = tamp::io::load_case(lab_case, lab_sets);
       std::ofstream csv(lab_out);
       if (!csv) throw tamp::RunError(fmt::format("cannot write '{}'", lab_out));
       const auto r = tamp::process::run_contact_lab(model, csv);
@@ -181,15 +184,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*export_lammps) {
-      const auto model = tamp::io::load_case(export_case);
+      const auto model = tamp::io::load_case(export_case, export_sets);
       const std::string deck =
-          export_contact_test ? tamp::io::lammps_contact_test_deck(model, export_case, export_table)
-                              : tamp::io::lammps_die_deck(model, export_case, export_table);
+          export_contact_test
+              ? tamp::io::lammps_contact_test_deck(model, export_case, export_sets, export_table)
+              : tamp::io::lammps_die_deck(model, export_case, export_sets, export_table);
       std::ofstream out(export_out);
       if (!out || !(out << deck))
         throw tamp::RunError(fmt::format("cannot write '{}'", export_out));
-      fmt::print("tamp export-lammps: the [contact_test] of {} as a LAMMPS deck in {}\n",
-                 export_case, export_out);
+      fmt::print("tamp export-lammps: the {} of {} as a LAMMPS deck in {}\n",
+                 export_contact_test ? "[contact_test]" : "die case", export_case, export_out);
       return 0;
     }
     if (*plot) {

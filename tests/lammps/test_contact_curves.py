@@ -1,19 +1,24 @@
 #!/usr/bin/env python3
-"""pair_style tamp in LAMMPS gives tamp's own single-contact curve, for every law.
+"""pair_style tamp and fix tamp/wall in LAMMPS give tamp's own single-contact curve, for every law.
 
 For each law's example case, `tamp export-lammps` writes the LAMMPS deck of its [contact_test]
-(two spheres driven through the same overlap path at the same time step), tamp_lammps runs it
-with Debian's liblammps, and `tamp contact` runs the same test in tamp's single-contact lab. The
-normal and tangential forces must agree step by step: the law functions are the same, only the
-engine around them differs (positions integrated by LAMMPS' fix move, the state kept in LAMMPS'
-neighbour history).
+(two spheres driven through the same overlap path at the same time step), LAMMPS runs it, and
+`tamp contact` runs the same test in tamp's single-contact lab. The same again with the test's
+geometry set to sphere-wall (one sphere driven against a fix tamp/wall plane). The normal and
+tangential forces must agree step by step: the law functions are the same, only the engine
+around them differs (positions integrated by LAMMPS' fix move, the state kept in LAMMPS'
+neighbour history or the wall fix's per-atom history).
 
 usage: test_contact_curves.py TAMP TAMP_LAMMPS EXAMPLES_DIR WORK_DIR
 """
 import csv
+import itertools
 import pathlib
 import subprocess
 import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import plugin_route  # noqa: E402
 
 # One example per law, each with a loading-unloading [contact_test] path.
 CASES = {
@@ -45,13 +50,16 @@ def main():
     tamp, tamp_lammps, examples, work = (pathlib.Path(a).resolve() for a in sys.argv[1:5])
     work.mkdir(parents=True, exist_ok=True)
     failures = []
-    for law, name in CASES.items():
+    print(f"LAMMPS: {plugin_route.describe()}")
+    for (law, name), geometry in itertools.product(CASES.items(), ("sphere-sphere", "sphere-wall")):
         case = examples / name
-        d = work / law
-        d.mkdir(exist_ok=True)
-        run([tamp, "export-lammps", case, "--contact-test", "--out", "deck.lmp", "--table", "lammps.csv"], d)
-        run([tamp_lammps, "-in", "deck.lmp", "-log", "none", "-screen", "none"], d)
-        run([tamp, "contact", case, "--out", "tamp.csv"], d)
+        label = law if geometry == "sphere-sphere" else f"{law} (wall)"
+        d = work / law / geometry
+        d.mkdir(parents=True, exist_ok=True)
+        sets = ["--set", f"contact_test.geometry={geometry}"]
+        run([tamp, "export-lammps", case, "--contact-test", *sets, "--out", "deck.lmp", "--table", "lammps.csv"], d)
+        run([tamp_lammps, "-in", plugin_route.deck(d, "deck.lmp"), "-log", "none", "-screen", "none"], d)
+        run([tamp, "contact", case, *sets, "--out", "tamp.csv"], d)
         ref = read(d / "tamp.csv", ["overlap_m", "normal_force_N", "tangential_force_N"])
         got = read(d / "lammps.csv", ["overlap_m", "normal_force_N", "tangential_force_N"])
         # LAMMPS also prints at the setup of each run (one per segment of the path), before
@@ -63,7 +71,7 @@ def main():
             k += 1 + n
         got = steps
         if len(got) != len(ref):
-            failures.append(f"{law}: {len(got)} LAMMPS steps against {len(ref)} in tamp's lab")
+            failures.append(f"{label}: {len(got)} LAMMPS steps against {len(ref)} in tamp's lab")
             continue
         scale = max(abs(r[1]) for r in ref)
         # At a turn of the path (the overlap at a segment's target) a history law picks its
@@ -78,25 +86,25 @@ def main():
         worst = max(dv for dv, t in zip(diffs, at_turn) if not t)
         worst_overlap = max(abs(g[0] - r[0]) for g, r in zip(got, ref))
         fmin = min(r[1] for r in ref)
-        print(f"{law:15s} {len(ref):6d} steps, peak {scale:.6g} N, least {fmin:.6g} N: "
+        print(f"{label:22s} {len(ref):6d} steps, peak {scale:.6g} N, least {fmin:.6g} N: "
               f"largest force difference {worst:.3g} N ({worst / scale:.2g} of the peak), "
               f"overlaps within {worst_overlap:.2g} m; {turns} step(s) at a turn of the path differ")
         if turns > len(targets):
-            failures.append(f"{law}: {turns} steps differ at the path's {len(targets)} turns")
+            failures.append(f"{label}: {turns} steps differ at the path's {len(targets)} turns")
         if not worst <= RTOL * scale:
-            failures.append(f"{law}: forces differ by {worst:.3g} N, more than {RTOL:g} of {scale:.6g} N")
+            failures.append(f"{label}: forces differ by {worst:.3g} N, more than {RTOL:g} of {scale:.6g} N")
     # A pair of atom types whose materials have no [[contacts]] entry is refused by name.
-    d = work / "hertz_mindlin"
+    d = work / "hertz_mindlin" / "sphere-sphere"
     deck = (d / "deck.lmp").read_text()
     (d / "no_law.lmp").write_text(deck.replace("create_box 1 box", "create_box 2 box")
                                   .replace("pair_coeff * * powder", "pair_coeff * * powder steel"))
-    r = subprocess.run([str(tamp_lammps), "-in", "no_law.lmp", "-log", "none"], cwd=d,
+    r = subprocess.run([str(tamp_lammps), "-in", plugin_route.deck(d, "no_law.lmp"), "-log", "none"], cwd=d,
                        capture_output=True, text=True)
     if r.returncode == 0 or "no [[contacts]] entry for the pair ['steel', 'steel']" not in r.stdout + r.stderr:
         failures.append(f"a type pair without a law: exit {r.returncode}, output {(r.stdout + r.stderr)[-400:]}")
     if failures:
         sys.exit("FAIL:\n  " + "\n  ".join(failures))
-    print(f"OK: pair_style tamp reproduces tamp's contact curve for all {len(CASES)} laws")
+    print(f"OK: pair_style tamp and fix tamp/wall reproduce tamp's contact curves for all {len(CASES)} laws")
 
 
 if __name__ == "__main__":

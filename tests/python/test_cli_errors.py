@@ -54,20 +54,25 @@ checked += 1
 if r.returncode != 2 or "cannot open" not in r.stderr:
     failures.append(f"missing case file: exit {r.returncode}, stderr {r.stderr.strip()}")
 
-# `tamp export-lammps` of a case without a [contact_test], and of a sphere-wall test: a clear
+# `tamp export-lammps` of a case without a [contact_test], and of a collision test: a clear
 # refusal (an error exit, no crash), no deck.
 r = run("export-lammps", str(bad_dir.parent / "small_die.toml"), "--contact-test", "--out", str(work / "no.lmp"))
 checked += 1
 if r.returncode <= 0 or "[contact_test]" not in r.stderr or (work / "no.lmp").exists():
     failures.append(f"export-lammps without a contact test: exit {r.returncode}, stderr {r.stderr.strip()}")
-wall_case = work / "wall_contact.toml"
-wall_case.write_text((bad_dir.parent / "small_die.toml").read_text() +
-                     '\n[contact_test]\npair = ["powder", "steel"]\ngeometry = "sphere-wall"\n'
-                     'path = [{ overlap = "1 um", rate = "1 mm/s" }]\n')
-r = run("export-lammps", str(wall_case), "--contact-test", "--out", str(work / "wall.lmp"))
+collision_case = work / "collision_contact.toml"
+collision_case.write_text((bad_dir.parent / "small_die.toml").read_text() +
+                          '\n[contact_test]\npair = ["powder", "steel"]\ngeometry = "sphere-wall"\n'
+                          'collision = { speed = "0.1 m/s" }\n')
+r = run("export-lammps", str(collision_case), "--contact-test", "--out", str(work / "collision.lmp"))
 checked += 1
-if r.returncode <= 0 or "sphere-wall" not in r.stderr or (work / "wall.lmp").exists():
-    failures.append(f"export-lammps of a sphere-wall test: exit {r.returncode}, stderr {r.stderr.strip()}")
+if r.returncode <= 0 or "collision" not in r.stderr or (work / "collision.lmp").exists():
+    failures.append(f"export-lammps of a collision test: exit {r.returncode}, stderr {r.stderr.strip()}")
+# ... and of a die case with a stage the deck cannot run (the fill of small_die.toml).
+r = run("export-lammps", str(bad_dir.parent / "small_die.toml"), "--out", str(work / "fill.lmp"))
+checked += 1
+if r.returncode <= 0 or "packing_file" not in r.stderr or (work / "fill.lmp").exists():
+    failures.append(f"export-lammps of a case that fills its die: exit {r.returncode}, stderr {r.stderr.strip()}")
 
 # `tamp bench`: one of --pack and --case; a broken case is reported as by `tamp run`; a small case
 # is timed stage by stage.
