@@ -29,6 +29,7 @@ import sys
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import plugin_route  # noqa: E402
 
+import numpy as np
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
@@ -115,26 +116,22 @@ def write_packing(vtp, path):
 
 
 def curve(path, z_key, f_key):
+    """The punch force against its position, as arrays in increasing position."""
     with open(path) as f:
-        rows = [(float(r[z_key]), abs(float(r[f_key]))) for r in csv.DictReader(f)]
-    return sorted(rows, key=lambda r: -r[0])  # from the start of the press, punch going down
+        rows = sorted((float(r[z_key]), abs(float(r[f_key]))) for r in csv.DictReader(f))
+    return np.array([z for z, _ in rows]), np.array([f for _, f in rows])
 
 
-def force_at(curve_rows, z):
-    for (z0, f0), (z1, f1) in zip(curve_rows, curve_rows[1:]):
-        if z1 <= z <= z0:
-            return f0 + (f1 - f0) * (z - z0) / (z1 - z0) if z0 != z1 else f1
-    return None
+def within(c, z):
+    """Which of the positions z lie in curve c's range."""
+    return (z >= c[0][0]) & (z <= c[0][-1])
 
 
 def compare(a, b):
-    """Largest force difference of curve b from a, at a's points within b's range."""
-    worst, peak = 0.0, max(f for _, f in a)
-    for z, f in a:
-        g = force_at(b, z)
-        if g is not None:
-            worst = max(worst, abs(g - f))
-    return worst, peak
+    """Largest force difference of curve b from a, at a's points within b's range, and a's peak."""
+    inside = within(b, a[0])
+    worst = float(np.max(np.abs(np.interp(a[0][inside], *b) - a[1][inside])))
+    return worst, float(a[1].max())
 
 
 STAGES = """[powder]
@@ -217,12 +214,9 @@ def check_stages(tamp, tamp_lammps, work, top, dt, env):
 
 def mean_curve(curves):
     """The mean force of several curves at the first one's positions (where all have one)."""
-    out = []
-    for z, _ in curves[0]:
-        forces = [force_at(c, z) for c in curves]
-        if all(f is not None for f in forces):
-            out.append((z, sum(forces) / len(forces)))
-    return out
+    z = curves[0][0]
+    inside = np.all([within(c, z) for c in curves], axis=0)
+    return z[inside], np.mean([np.interp(z[inside], *c) for c in curves], axis=0)
 
 
 def main():
@@ -256,7 +250,7 @@ def main():
         run(["mpirun", "-np", 2, tamp_lammps, "-in", plugin_route.deck(work, f"press_2_{k}.lmp"), "-log", f"log_2_{k}.lammps",
              "-screen", "none"], work, env)
         theirs.append(curve(work / table, "upper_punch_z_m", "upper_punch_force_N"))
-    peak = max(f for _, f in ours[0])
+    peak = float(ours[0][1].max())
     scatter = max(compare(ours[0], c)[0] for c in ours[1:])
     allowed = max(TOLERANCE * peak, 2.0 * scatter)
     print(f"tamp against tamp with the time step changed by 1e-9, -1e-9 and 3e-9: peak {peak:.5g} N, largest "
