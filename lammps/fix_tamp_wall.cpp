@@ -17,6 +17,7 @@
 #include "contact/rolling/constant_torque.hpp"
 #include "core/diagnostics.hpp"
 #include "core/table1d.hpp"
+#include "engine/contact_geometry.hpp"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -164,18 +165,10 @@ void FixTampWall::apply(bool commit) {
       continue;
     }
     // The atom is body i, the wall body j (R and m infinite: R* = R_i, m* = m_i).
-    const Vec3 arm_i = (radius[i] - 0.5 * g.overlap) * g.normal;
-    const Vec3 v_rel = v_wall - (vec(v[i]) + cross(vec(omega[i]), arm_i));
-    const double vn = dot(v_rel, g.normal);
-    contact::Kinematics kin;
-    kin.overlap = g.overlap;
-    kin.overlap_rate = -vn;
-    kin.normal = g.normal;
-    kin.v_tangential = v_rel - vn * g.normal;
-    kin.r_eff = radius[i];
-    kin.m_eff = rmass[i];
-    kin.dt = dt;
-    const PairTamp::Evaluated e = PairTamp::evaluate_in_history(model, history, kin, commit);
+    const engine::SphereWall s =
+        engine::sphere_wall(g, v_wall, radius[i], vec(v[i]), vec(omega[i]), rmass[i], dt);
+    const Vec3& arm_i = s.arm_i;
+    const PairTamp::Evaluated e = PairTamp::evaluate_in_history(model, history, s.kin, commit);
     if (held && !e.bonded) {
       if (commit) open();
       continue;

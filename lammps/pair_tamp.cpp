@@ -20,10 +20,12 @@
 
 #include "contact/rolling/constant_torque.hpp"
 #include "core/diagnostics.hpp"
+#include "engine/contact_geometry.hpp"
 #include "io/case_file.hpp"
 
 using namespace LAMMPS_NS;
 using tamp::Vec3;
+namespace engine = tamp::engine;
 namespace contact = tamp::contact;
 
 namespace {
@@ -247,23 +249,14 @@ void PairTamp::compute(int eflag, int vflag) {
         open();
         continue;
       }
-      const double dist = std::sqrt(dist2);
-      const Vec3 n = d * (1.0 / dist);
-      const double overlap = rsum - dist;
-      const Vec3 arm_i = (radius[i] - 0.5 * overlap) * n;
-      const Vec3 arm_j = -(radius[j] - 0.5 * overlap) * n;
-      const Vec3 v_rel =
-          (vec(v[j]) + cross(vec(omega[j]), arm_j)) - (vec(v[i]) + cross(vec(omega[i]), arm_i));
-      const double vn = dot(v_rel, n);
-      contact::Kinematics kin;
-      kin.overlap = overlap;
-      kin.overlap_rate = -vn;
-      kin.normal = n;
-      kin.v_tangential = v_rel - vn * n;
-      kin.r_eff = radius[i] * radius[j] / rsum;
-      kin.m_eff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-      kin.dt = dt;
-      const Evaluated e = evaluate_in_history(model, history, kin, commit);
+      const engine::SpherePair s =
+          engine::sphere_pair(d, dist2, radius[i], radius[j], vec(v[i]), vec(v[j]), vec(omega[i]),
+                              vec(omega[j]), rmass[i], rmass[j], dt);
+      const double overlap = s.kin.overlap;
+      const Vec3& n = s.kin.normal;
+      const Vec3& arm_i = s.arm_i;
+      const Vec3& arm_j = s.arm_j;
+      const Evaluated e = evaluate_in_history(model, history, s.kin, commit);
       if (overlap <= 0.0 && !e.bonded) { // pulled beyond the range
         if (commit) open();
         continue;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/diagnostics.hpp"
+#include "engine/contact_geometry.hpp"
 #include "engine/deterministic_sum.hpp"
 
 namespace tamp::engine {
@@ -326,21 +327,13 @@ void World::compute_pair_forces() {
       open_pair();
       continue;
     }
-    const double dist = std::sqrt(dist2);
-    const Vec3 n = d * (1.0 / dist);
-    const double overlap = rsum - dist;
-    const Vec3 arm_i = (p.radius[i] - 0.5 * overlap) * n;
-    const Vec3 arm_j = -(p.radius[j] - 0.5 * overlap) * n;
-    const Vec3 v_rel = (p.v[j] + cross(p.omega[j], arm_j)) - (p.v[i] + cross(p.omega[i], arm_i));
-    const double vn = dot(v_rel, n);
-    contact::Kinematics kin;
-    kin.overlap = overlap;
-    kin.overlap_rate = -vn;
-    kin.normal = n;
-    kin.v_tangential = v_rel - vn * n;
-    kin.r_eff = p.radius[i] * p.radius[j] / rsum;
-    kin.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    kin.dt = dt;
+    const SpherePair s = sphere_pair(d, dist2, p.radius[i], p.radius[j], p.v[i], p.v[j], p.omega[i],
+                                     p.omega[j], p.mass[i], p.mass[j], dt);
+    const contact::Kinematics& kin = s.kin;
+    const double overlap = kin.overlap;
+    const Vec3& n = kin.normal;
+    const Vec3& arm_i = s.arm_i;
+    const Vec3& arm_j = s.arm_j;
     worst = std::max(worst, overlap / kin.r_eff);
     const contact::ContactModel& model = this->model(p.material[i], p.material[j]);
     const contact::ContactForce f = contact::evaluate_and_commit(model, c.state[k], kin);
@@ -392,17 +385,9 @@ void World::compute_wall_forces() {
         continue;
       }
       // The particle is body i, the wall body j (R = infinity, m = infinity).
-      const Vec3 arm_i = (p.radius[i] - 0.5 * g.overlap) * g.normal;
-      const Vec3 v_rel = v_wall - (p.v[i] + cross(p.omega[i], arm_i));
-      const double vn = dot(v_rel, g.normal);
-      contact::Kinematics kin;
-      kin.overlap = g.overlap;
-      kin.overlap_rate = -vn;
-      kin.normal = g.normal;
-      kin.v_tangential = v_rel - vn * g.normal;
-      kin.r_eff = p.radius[i];
-      kin.m_eff = p.mass[i];
-      kin.dt = dt;
+      const SphereWall s = sphere_wall(g, v_wall, p.radius[i], p.v[i], p.omega[i], p.mass[i], dt);
+      const contact::Kinematics& kin = s.kin;
+      const Vec3& arm_i = s.arm_i;
       worst = std::max(worst, g.overlap / kin.r_eff);
       const contact::ContactModel& model = this->model(p.material[i], wall.material);
       const contact::ContactForce f = contact::evaluate_and_commit(model, wc.state[i], kin);
