@@ -75,7 +75,7 @@ for r in $(seq "$repeats"); do
     s=$(date +%s.%N)
     (cd "$work" && OMP_NUM_THREADS=1 mpirun -np "$t" ../../$lmp -in press.lmp -log "log_$t.lammps" -screen none)
     e=$(date +%s.%N)
-    f=$(tail -1 "$work/lammps_table.csv" | cut -d, -f2)
+    f=$(tail -1 "$work/lammps_table.csv" | cut -d, -f4) # time,stage,z,upper force,lower force
     awk -v n="$n" -v st="$steps" -v s="$s" -v e="$e" -v t="$t" -v f="$f" -v r="$r" \
       'BEGIN {printf "RESULT repeat=%d code=lammps+tamp ranks=%d N=%d steps=%d seconds=%.3f psps=%.4g Fpunch_N=%s\n", r, t, n, st, e - s, n * st / (e - s), f}'
   done
