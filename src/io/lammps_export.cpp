@@ -29,6 +29,14 @@ std::vector<std::size_t> segment_steps(const ContactTest& t) {
   return steps;
 }
 
+// Every deck's first lines: SI units, spheres (radius, mass, angular velocity, torque), atoms
+// found by ID, a closed box, and the ghost atoms' velocities (the tangential velocity needs them).
+constexpr const char* kPreamble = "units si\n"
+                                  "atom_style sphere\n"
+                                  "atom_modify map array\n"
+                                  "boundary f f f\n"
+                                  "comm_modify vel yes\n";
+
 // The path's most negative overlap [m]: the neighbour skin must cover it.
 double deepest_pull(const ContactTest& t) {
   double pull = 0.0;
@@ -75,11 +83,7 @@ std::string sphere_wall_header(const Model& model, const std::string& case_path,
       "# on a {b} wall (fix tamp/wall plane at z = 0), driven along z through the path at the\n"
       "# lab's time step.\n"
       "# Run: tamp_lammps -in THIS_FILE (or lmp with `plugin load` of libtamp_lammps_plugin.so).\n"
-      "units si\n"
-      "atom_style sphere\n"
-      "atom_modify map array\n"
-      "boundary f f f\n"
-      "comm_modify vel yes\n"
+      "{preamble}"
       "region box block {lo:.9g} {hi:.9g} {lo:.9g} {hi:.9g} {lo:.9g} {hi:.9g} units box\n"
       "create_box 1 box\n"
       "create_atoms 1 single 0 0 {r:.17g} units box\n"
@@ -96,9 +100,10 @@ std::string sphere_wall_header(const Model& model, const std::string& case_path,
       "fix table all print 1 \"${{overlap}},${{fn}},${{ft}}\" file {table} screen no "
       "title \"overlap_m,normal_force_N,tangential_force_N\"\n"
       "thermo 1000000000\n",
-      fmt::arg("case", std::filesystem::absolute(case_path).string()), fmt::arg("a", a.name),
-      fmt::arg("b", b.name), fmt::arg("d", d), fmt::arg("r", 0.5 * d), fmt::arg("lo", -4.0 * d),
-      fmt::arg("hi", 5.0 * d), fmt::arg("rho", a.elastic.density),
+      fmt::arg("case", std::filesystem::absolute(case_path).string()),
+      fmt::arg("preamble", kPreamble), fmt::arg("a", a.name), fmt::arg("b", b.name),
+      fmt::arg("d", d), fmt::arg("r", 0.5 * d), fmt::arg("lo", -4.0 * d), fmt::arg("hi", 5.0 * d),
+      fmt::arg("rho", a.elastic.density),
       fmt::arg("pair_style", pair_style_line(case_path, overrides)),
       fmt::arg("skin", 0.5 * d + 2.0 * pull), fmt::arg("dt", t.dt), fmt::arg("table", table));
 }
@@ -128,11 +133,7 @@ std::string lammps_contact_test_deck(const Model& model, const std::string& case
                 "# {d:.9g} m, atom 2 driven along x through the path at the lab's time step.\n"
                 "# Run: tamp_lammps -in THIS_FILE (or lmp with `plugin load` of "
                 "libtamp_lammps_plugin.so).\n"
-                "units si\n"
-                "atom_style sphere\n"
-                "atom_modify map array\n"
-                "boundary f f f\n"
-                "comm_modify vel yes\n"
+                "{preamble}"
                 "region box block {lo:.9g} {hi:.9g} {lo:.9g} {hi:.9g} {lo:.9g} {hi:.9g} units box\n"
                 "create_box {types} box\n"
                 "create_atoms 1 single 0 0 0 units box\n"
@@ -155,8 +156,9 @@ std::string lammps_contact_test_deck(const Model& model, const std::string& case
                 "title \"overlap_m,normal_force_N,tangential_force_N\"\n"
                 "thermo 1000000000\n",
                 fmt::arg("case", std::filesystem::absolute(case_path).string()),
-                fmt::arg("a", a.name), fmt::arg("and_b", two_types ? " and " + b.name : ""),
-                fmt::arg("d", d), fmt::arg("lo", -4.0 * d), fmt::arg("hi", 5.0 * d),
+                fmt::arg("preamble", kPreamble), fmt::arg("a", a.name),
+                fmt::arg("and_b", two_types ? " and " + b.name : ""), fmt::arg("d", d),
+                fmt::arg("lo", -4.0 * d), fmt::arg("hi", 5.0 * d),
                 fmt::arg("types", two_types ? 2 : 1), fmt::arg("type2", two_types ? 2 : 1),
                 fmt::arg("rho_a", a.elastic.density), fmt::arg("rho_b", b.elastic.density),
                 fmt::arg("b_name", two_types ? " " + b.name : ""),
@@ -225,11 +227,7 @@ std::string lammps_die_deck(const Model& model, const std::string& case_path,
   std::string deck =
       fmt::format("# Written by tamp export-lammps from {case}: its die, packing and process.\n"
                   "# Run: tamp_lammps -in THIS_FILE, or mpirun -np N tamp_lammps -in THIS_FILE.\n"
-                  "units si\n"
-                  "atom_style sphere\n"
-                  "atom_modify map array\n"
-                  "boundary f f f\n"
-                  "comm_modify vel yes\n"
+                  "{preamble}"
                   "read_data {packing}\n"
                   "set type * density {rho:.17g}\n"
                   "{pair_style}\n"
@@ -239,6 +237,7 @@ std::string lammps_die_deck(const Model& model, const std::string& case_path,
                   "timestep {dt:.17g}\n"
                   "fix integrate all nve/sphere\n",
                   fmt::arg("case", std::filesystem::absolute(case_path).string()),
+                  fmt::arg("preamble", kPreamble),
                   fmt::arg("packing", std::filesystem::absolute(powder.packing_file).string()),
                   fmt::arg("rho", grains.elastic.density), fmt::arg("grains", grains.name),
                   fmt::arg("pair_style", pair_style_line(case_path, overrides)),
