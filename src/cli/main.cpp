@@ -8,10 +8,10 @@
 #include <fstream>
 
 #include "cli/case_benchmark.hpp"
+#include "cli/export_lammps.hpp"
 #include "cli/peer_benchmark.hpp"
 #include "core/diagnostics.hpp"
 #include "io/case_file.hpp"
-#include "io/lammps_export.hpp"
 #include "process/contact_lab.hpp"
 #include "process/simulation.hpp"
 #include "process/sweep.hpp"
@@ -115,6 +115,10 @@ int main(int argc, char** argv) {
                             "the CSV the deck writes when LAMMPS runs it (overlap and forces, or "
                             "the punches' positions and forces)");
   export_lammps->add_option("--set", export_sets, kSetHelp)->expected(1)->take_all();
+  int export_threads = 0;
+  export_lammps->add_option("--threads", export_threads,
+                            "threads for the fill and settle that tamp runs first, for a die case "
+                            "that fills its die");
   bool export_contact_test = false;
   export_lammps->add_flag("--contact-test", export_contact_test,
                           "the [contact_test] (two atoms) instead of the die case");
@@ -184,16 +188,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*export_lammps) {
-      const auto model = tamp::io::load_case(export_case, export_sets);
-      const std::string deck =
-          export_contact_test
-              ? tamp::io::lammps_contact_test_deck(model, export_case, export_sets, export_table)
-              : tamp::io::lammps_die_deck(model, export_case, export_sets, export_table);
-      std::ofstream out(export_out);
-      if (!out || !(out << deck))
-        throw tamp::RunError(fmt::format("cannot write '{}'", export_out));
-      fmt::print("tamp export-lammps: the {} of {} as a LAMMPS deck in {}\n",
-                 export_contact_test ? "[contact_test]" : "die case", export_case, export_out);
+      tamp::cli::export_lammps({export_case, export_out, export_table, export_sets,
+                                export_contact_test, export_threads});
       return 0;
     }
     if (*plot) {

@@ -1572,6 +1572,11 @@ private:
           r.quantity("snapshot_every", Dimension::time, Need::optional, Bounds::non_negative())
               .value_or(0.0);
       o.contact_network = r.boolean("contact_network", Need::optional).value_or(true);
+      o.packing = r.boolean("packing", Need::optional).value_or(false);
+      // The packing file holds spheres of one material: the reader gives each the powder's.
+      if (o.packing && (model_.powder.components > 0 || !model_.powder.clump.empty()))
+        r.error("packing", "a packing file holds spheres of one material; this powder is a "
+                           "mixture or of clumps");
       o.checkpoint_every =
           r.quantity("checkpoint_every", Dimension::time, Need::optional, Bounds::non_negative())
               .value_or(o.checkpoint_every);
@@ -2098,11 +2103,11 @@ std::string describe(const Model& m) {
                    "{}\n\n",
                    m.analysis.heckel_from, m.analysis.heckel_to, m.analysis.kawakita_from,
                    m.analysis.kawakita_to, m.analysis.profile_slices, m.analysis.profile_rings);
-  o += fmt::format(
-      "[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n"
-      "contact_network = {}\ncheckpoint_every = {:g}\ncheckpoint_wall_interval = {:g}\n",
-      m.output.dir, m.output.every, m.output.snapshot_every, m.output.contact_network,
-      m.output.checkpoint_every, m.output.checkpoint_wall_interval);
+  o += fmt::format("[output]\ndir = \"{}\"\nevery = {:g}\nsnapshot_every = {:g}\n"
+                   "contact_network = {}\npacking = {}\ncheckpoint_every = "
+                   "{:g}\ncheckpoint_wall_interval = {:g}\n",
+                   m.output.dir, m.output.every, m.output.snapshot_every, m.output.contact_network,
+                   m.output.packing, m.output.checkpoint_every, m.output.checkpoint_wall_interval);
   return o;
 }
 

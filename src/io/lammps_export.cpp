@@ -108,7 +108,74 @@ std::string sphere_wall_header(const Model& model, const std::string& case_path,
       fmt::arg("skin", 0.5 * d + 2.0 * pull), fmt::arg("dt", t.dt), fmt::arg("table", table));
 }
 
+// Stage k of the process in the deck: the punch's motion and the conditions that end the stage as
+// tamp's do (fix_modify, looked at before every step), and at most its max_duration (run). Throws
+// RunError for a stage the deck cannot run.
+std::string stage_deck(const Model& model, std::size_t k) {
+  const Stage& stage = model.stages[k];
+  const double dt = model.simulation.dt;
+  const double area = 3.14159265358979323846 * model.die.radius * model.die.radius; // punch_area
+  // The step count of a stage that ends after `duration` (tamp checks after every step).
+  auto steps_for = [dt](double duration) {
+    return static_cast<long long>(std::ceil(duration / dt - 1e-9));
+  };
+  std::string motion;
+  long long steps = 0;
+  auto stop_if = [&](const char* quantity, const char* op, double value) {
+    motion += fmt::format("fix_modify upper stop_if {} {} {:.17g}\n", quantity, op, value);
+  };
+  if (const auto* press = std::get_if<PressStage>(&stage.spec)) {
+    if (press->punch != "upper")
+      throw RunError(fmt::format("export-lammps: press stage {} moves the {} punch; only the "
+                                 "upper punch's presses are exported yet",
+                                 k + 1, press->punch));
+    motion = fmt::format("fix_modify upper start_above_bed {:.17g}\n", press->start_gap);
+    if (press->velocity)
+      motion += fmt::format("fix_modify upper velocity {:.17g}\n", -*press->velocity);
+    else
+      motion += fmt::format("fix_modify upper profile {}\n",
+                            std::filesystem::absolute(press->profile).string());
+    // A servo approach ends within 0.5 % of its target, as tamp's does.
+    const double reach = press->servo_response_time ? 0.995 : 1.0;
+    if (press->servo_response_time) {
+      const double target =
+          press->target_force ? *press->target_force : *press->target_pressure * area;
+      motion += fmt::format("fix_modify upper servo {:.17g} {:.17g} {:.17g}\n", target,
+                            *press->velocity, *press->servo_response_time);
+    }
+    if (press->target_position) stop_if("z", "<=", *press->target_position);
+    if (press->target_force) stop_if("fz", ">=", reach * *press->target_force);
+    if (press->target_pressure) stop_if("fz", ">=", reach * *press->target_pressure * area);
+    steps = steps_for(press->max_duration);
+  } else if (const auto* hold = std::get_if<HoldStage>(&stage.spec)) {
+    motion = "fix_modify upper hold\n";
+    if (hold->pressure_control)
+      motion += fmt::format("fix_modify upper servo {} {:.17g} {:.17g}\n",
+                            hold->pressure ? fmt::format("{:.17g}", *hold->pressure * area)
+                                           : "$(f_upper[3]:%.17g)",
+                            hold->max_speed, hold->response_time);
+    steps = steps_for(hold->duration);
+  } else if (const auto* release = std::get_if<ReleaseStage>(&stage.spec)) {
+    motion = fmt::format("fix_modify upper velocity {:.17g}\n", release->velocity);
+    stop_if("free_time", ">=", release->unloaded_time);
+    steps = steps_for(release->max_duration);
+  } else {
+    throw RunError(fmt::format(
+        "export-lammps: stage {} ({}, line {}) is not exported: the deck runs press, hold and "
+        "release stages from the bed that a packing_file or the case's first fill and settle "
+        "stages (run in tamp) give",
+        k + 1, stage.name, stage.line));
+  }
+  return fmt::format("# stage {}: {}\nvariable stage string {}\n{}run {} post no\n"
+                     "fix_modify upper hold\n",
+                     k + 1, stage.name, stage.name, motion, steps);
+}
+
 } // namespace
+
+void check_lammps_stages(const Model& model, std::size_t first_stage) {
+  for (std::size_t k = first_stage; k < model.stages.size(); ++k) stage_deck(model, k);
+}
 
 std::string lammps_contact_test_deck(const Model& model, const std::string& case_path,
                                      const std::vector<std::string>& overrides,
@@ -200,12 +267,13 @@ std::string lammps_contact_test_deck(const Model& model, const std::string& case
 }
 
 std::string lammps_die_deck(const Model& model, const std::string& case_path,
-                            const std::vector<std::string>& overrides, const std::string& table) {
+                            const std::vector<std::string>& overrides, const std::string& table,
+                            std::size_t first_stage) {
   const Die& die = model.die;
   const Powder& powder = model.powder;
   if (powder.packing.empty())
     throw RunError("export-lammps: the die case needs its particles from powder.packing_file (a "
-                   "LAMMPS data file); a fill stage is not exported");
+                   "LAMMPS data file; cli/export_lammps.cpp makes one from the fill and settle)");
   if (die.periodic_box) throw RunError("export-lammps: a periodic box is not exported yet");
   if (model.simulation.mass_scaling != 1.0 || model.simulation.velocity_cap > 0.0)
     throw RunError("export-lammps: mass scaling and velocity caps are not exported");
@@ -218,11 +286,6 @@ std::string lammps_die_deck(const Model& model, const std::string& case_path,
   const double g_norm = std::sqrt(dot(g, g));
   const double skin = model.simulation.skin > 0.0 ? model.simulation.skin : 0.1 * largest;
   const double dt = model.simulation.dt;
-  const double area = 3.14159265358979323846 * die.radius * die.radius; // Die::punch_area
-  // The step count of a stage that ends after `duration` (tamp checks after every step).
-  auto steps_for = [dt](double duration) {
-    return static_cast<long long>(std::ceil(duration / dt - 1e-9));
-  };
 
   std::string deck =
       fmt::format("# Written by tamp export-lammps from {case}: its die, packing and process.\n"
@@ -264,65 +327,11 @@ std::string lammps_die_deck(const Model& model, const std::string& case_path,
       "thermo 1000\n",
       fmt::arg("punch", punch.name), fmt::arg("wall", wall.name), fmt::arg("r", die.radius),
       fmt::arg("h", die.height), fmt::arg("z", die.upper_punch_z.value_or(die.height)),
-      fmt::arg("first", model.stages.empty() ? "none" : model.stages.front().name),
+      fmt::arg("first",
+               first_stage < model.stages.size() ? model.stages[first_stage].name : "none"),
       fmt::arg("table", table));
 
-  // Each stage: the punch's motion and the conditions that end it as tamp's do (fix_modify, looked
-  // at before every step), and at most its max_duration (run).
-  for (std::size_t k = 0; k < model.stages.size(); ++k) {
-    const Stage& stage = model.stages[k];
-    std::string motion;
-    long long steps = 0;
-    auto stop_if = [&](const char* quantity, const char* op, double value) {
-      motion += fmt::format("fix_modify upper stop_if {} {} {:.17g}\n", quantity, op, value);
-    };
-    if (const auto* press = std::get_if<PressStage>(&stage.spec)) {
-      if (press->punch != "upper")
-        throw RunError(fmt::format("export-lammps: press stage {} moves the {} punch; only the "
-                                   "upper punch's presses are exported yet",
-                                   k + 1, press->punch));
-      motion = fmt::format("fix_modify upper start_above_bed {:.17g}\n", press->start_gap);
-      if (press->velocity)
-        motion += fmt::format("fix_modify upper velocity {:.17g}\n", -*press->velocity);
-      else
-        motion += fmt::format("fix_modify upper profile {}\n",
-                              std::filesystem::absolute(press->profile).string());
-      // A servo approach ends within 0.5 % of its target, as tamp's does.
-      const double reach = press->servo_response_time ? 0.995 : 1.0;
-      if (press->servo_response_time) {
-        const double target =
-            press->target_force ? *press->target_force : *press->target_pressure * area;
-        motion += fmt::format("fix_modify upper servo {:.17g} {:.17g} {:.17g}\n", target,
-                              *press->velocity, *press->servo_response_time);
-      }
-      if (press->target_position) stop_if("z", "<=", *press->target_position);
-      if (press->target_force) stop_if("fz", ">=", reach * *press->target_force);
-      if (press->target_pressure) stop_if("fz", ">=", reach * *press->target_pressure * area);
-      steps = steps_for(press->max_duration);
-    } else if (const auto* hold = std::get_if<HoldStage>(&stage.spec)) {
-      motion = "fix_modify upper hold\n";
-      if (hold->pressure_control)
-        motion += fmt::format("fix_modify upper servo {} {:.17g} {:.17g}\n",
-                              hold->pressure ? fmt::format("{:.17g}", *hold->pressure * area)
-                                             : "$(f_upper[3]:%.17g)",
-                              hold->max_speed, hold->response_time);
-      steps = steps_for(hold->duration);
-    } else if (const auto* release = std::get_if<ReleaseStage>(&stage.spec)) {
-      motion = fmt::format("fix_modify upper velocity {:.17g}\n", release->velocity);
-      stop_if("free_time", ">=", release->unloaded_time);
-      steps = steps_for(release->max_duration);
-    } else {
-      throw RunError(fmt::format(
-          "export-lammps: stage {} ({}, line {}) is not exported: the deck runs press, hold and "
-          "release stages from a settled packing (fill and settle in tamp, then start the case "
-          "from its packing_file)",
-          k + 1, stage.name, stage.line));
-    }
-    deck += fmt::format("# stage {}: {}\nvariable stage string {}\n{}", k + 1, stage.name,
-                        stage.name, motion);
-    deck += fmt::format("run {} post no\n", steps);
-    deck += "fix_modify upper hold\n";
-  }
+  for (std::size_t k = first_stage; k < model.stages.size(); ++k) deck += stage_deck(model, k);
   return deck;
 }
 

@@ -29,7 +29,14 @@ std::string lammps_contact_test_deck(const Model& model, const std::string& case
 // both punches [N] go to `table` as CSV (the columns of tamp's timeseries.csv).
 // Throws RunError for what the deck cannot express (fill, settle and the stages after ejection,
 // the lower punch's presses, a periodic box, mass scaling).
+// Stages before `first_stage` are left out: they made the packing (cli/export_lammps.cpp runs a
+// case's fill and settle in tamp).
 std::string lammps_die_deck(const Model& model, const std::string& case_path,
-                            const std::vector<std::string>& overrides, const std::string& table);
+                            const std::vector<std::string>& overrides, const std::string& table,
+                            std::size_t first_stage = 0);
+
+// Throws the RunError of lammps_die_deck for the first stage from `first_stage` on that the deck
+// cannot run, before anything is run to make the packing.
+void check_lammps_stages(const Model& model, std::size_t first_stage);
 
 } // namespace tamp::io

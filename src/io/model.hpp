@@ -181,10 +181,11 @@ struct Stage {
 
 struct Output {
   std::string dir;
-  double every = 0.0;            // time-series interval [s]
-  double snapshot_every = 0.0;   // particle snapshot interval [s]; 0: at the end of each stage only
-  bool contact_network = true;   // contacts_NNNN.vtp with every particle snapshot
-  double checkpoint_every = 0.0; // simulated-time interval of checkpoints [s]; 0: off
+  double every = 0.0;          // time-series interval [s]
+  double snapshot_every = 0.0; // particle snapshot interval [s]; 0: at the end of each stage only
+  bool contact_network = true; // contacts_NNNN.vtp with every particle snapshot
+  bool packing = false;        // packing.data (a LAMMPS data file, powder.packing_file) at the end
+  double checkpoint_every = 0.0;           // simulated-time interval of checkpoints [s]; 0: off
   double checkpoint_wall_interval = 600.0; // wall-clock interval of checkpoints [s]; 0: off
 };
 

@@ -19,6 +19,7 @@
 #include "io/class_statistics_writer.hpp"
 #include "io/contact_network_writer.hpp"
 #include "io/density_profile_writer.hpp"
+#include "io/packing_writer.hpp"
 #include "io/progress.hpp"
 #include "io/timeseries_reader.hpp"
 #include "io/timeseries_writer.hpp"
@@ -552,6 +553,12 @@ private:
     }
     fit_compaction_equations();
     write_summary((out_ / "summary.json").string(), model_, summary_);
+    if (model_.output.packing) {
+      const double r = model_.die.radius, h = model_.die.height;
+      io::write_packing((out_ / "packing.data").string(), world_.particles,
+                        model_.materials[model_.powder.material].elastic.density, {-r, -r, 0.0},
+                        {r, r, h});
+    }
     std::vector<io::StageClasses> classes;
     for (const auto& st : summary_.stages) classes.push_back({st.name, st.end, st.classes});
     std::vector<std::string> names;

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The die case with EEPA in LAMMPS (pair_style tamp, fix tamp/wall) against tamp's own engine.
 
-tamp fills a small die ballistically and lets it settle; the bed becomes a packing file (a LAMMPS
-data file), and cases start from it, in tamp and, through `tamp export-lammps`, in LAMMPS.
+tamp fills a small die ballistically and lets it settle, and writes the bed as a packing file (a
+LAMMPS data file, [output] packing); cases start from it, in tamp and, through `tamp
+export-lammps`, in LAMMPS.
 
 1. Five short stages (a measured profile, a force target met at once, a position target, a hold
    under the pressure servo, a release), step by step on 1 and 2 MPI ranks: every stage must take
@@ -30,8 +31,6 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import plugin_route  # noqa: E402
 
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
 
 TOLERANCE = 0.02  # of the peak punch force
 
@@ -77,6 +76,7 @@ stage = "settle"
 until = { kinetic_to_potential = 1e-6 }
 [output]
 dir = "fill"
+packing = true
 """
 PRESS = """[powder]
 material = "powder"
@@ -98,21 +98,10 @@ def run(cmd, cwd, env=None):
     return r
 
 
-def write_packing(vtp, path):
-    reader = vtk.vtkXMLPolyDataReader()
-    reader.SetFileName(str(vtp))
-    reader.Update()
-    data = reader.GetOutput()
-    x = vtk_to_numpy(data.GetPoints().GetData())
-    radius = vtk_to_numpy(data.GetPointData().GetArray("radius"))
-    ids = vtk_to_numpy(data.GetPointData().GetArray("id"))
-    top = float((x[:, 2] + radius).max())
-    with open(path, "w") as f:
-        f.write(f"ballistic fill by tamp: {len(ids)} spheres\n\n{len(ids)} atoms\n1 atom types\n\n"
-                f"-0.005 0.005 xlo xhi\n-0.005 0.005 ylo yhi\n-0.001 0.031 zlo zhi\n\nAtoms\n\n")
-        for i, p, r in zip(ids, x, radius):
-            f.write(f"{int(i)} 1 {2 * r:.17g} 2500 {p[0]:.17g} {p[1]:.17g} {p[2]:.17g}\n")
-    return top
+def bed_top(packing):
+    """The top of the bed in a packing file (id type diameter density x y z)."""
+    rows = pathlib.Path(packing).read_text().split("Atoms")[1].splitlines()
+    return max(float(r.split()[6]) + 0.5 * float(r.split()[2]) for r in rows if len(r.split()) >= 7)
 
 
 def curve(path, z_key, f_key):
@@ -227,8 +216,8 @@ def main():
                OMPI_MCA_rmaps_base_oversubscribe="1")
     (work / "fill.toml").write_text(CASE.format(rest=FILL))
     run([tamp, "run", "fill.toml", "--quiet", "--threads", "2"], work)
-    last = sorted((work / "fill").glob("particles_*.vtp"))[-1]  # the settled bed
-    top = write_packing(last, work / "packing.data")
+    shutil.copy(work / "fill" / "packing.data", work / "packing.data")  # the settled bed
+    top = bed_top(work / "packing.data")
     target = top - 2.0e-3  # 2 mm of punch travel into the bed (about 16 %)
     (work / "press.toml").write_text(CASE.format(rest=PRESS.format(target=f"{target:.9g}")))
     deck = (work / "press_ref.lmp")

@@ -68,11 +68,23 @@ r = run("export-lammps", str(collision_case), "--contact-test", "--out", str(wor
 checked += 1
 if r.returncode <= 0 or "collision" not in r.stderr or (work / "collision.lmp").exists():
     failures.append(f"export-lammps of a collision test: exit {r.returncode}, stderr {r.stderr.strip()}")
-# ... and of a die case with a stage the deck cannot run (the fill of small_die.toml).
-r = run("export-lammps", str(bad_dir.parent / "small_die.toml"), "--out", str(work / "fill.lmp"))
+# A die case that fills its die exports as it is: tamp runs the fill and settle next to the deck
+# and the deck reads the packing they leave ...
+r = run("export-lammps", str(bad_dir.parent / "small_die.toml"), "--out", str(work / "die.lmp"))
 checked += 1
-if r.returncode <= 0 or "packing_file" not in r.stderr or (work / "fill.lmp").exists():
+packing = work / "die_fill" / "packing.data"
+if (r.returncode != 0 or not packing.exists() or
+        f"read_data {packing}" not in (work / "die.lmp").read_text()):
     failures.append(f"export-lammps of a case that fills its die: exit {r.returncode}, stderr {r.stderr.strip()}")
+# ... and a stage the deck cannot run is refused by name before anything runs.
+eject_case = work / "eject.toml"
+eject_case.write_text((bad_dir.parent / "small_die.toml").read_text().replace(
+    "[output]", '[[process]]\nstage = "eject"\nvelocity = "10 mm/s"\n\n[output]'))
+r = run("export-lammps", str(eject_case), "--out", str(work / "eject.lmp"))
+checked += 1
+if (r.returncode <= 0 or "(eject, line" not in r.stderr or (work / "eject.lmp").exists() or
+        (work / "eject_fill").exists()):
+    failures.append(f"export-lammps of a case with an eject stage: exit {r.returncode}, stderr {r.stderr.strip()}")
 
 # `tamp bench`: one of --pack and --case; a broken case is reported as by `tamp run`; a small case
 # is timed stage by stage.
