@@ -219,6 +219,23 @@ void FixTampWall::before_step() {
     free_since_ = -1.0;
   else if (free_since_ < 0.0)
     free_since_ = t;
+  if (rise_.on) {
+    // tamp's Eject::done (src/process/stages.cpp): the speed for the step, or at the rim, held.
+    const double remaining = (rise_.to - wall_.point.z) * wall_.inward.z;
+    if (remaining > rise_.tolerance) {
+      engine::WallMotion m;
+      m.kind = engine::WallMotion::Kind::velocity;
+      m.velocity =
+          wall_.inward.z * std::min(rise_.speed, std::sqrt(2.0 * rise_.deceleration * remaining));
+      wall_.set_motion(std::move(m), t);
+    } else {
+      rise_.on = false;
+      wall_.set_motion(engine::WallMotion{}, t);
+      stopped_ = true;
+      timer->force_timeout();
+      return;
+    }
+  }
   if (stop_now()) {
     stopped_ = true;
     timer->force_timeout();
@@ -241,6 +258,7 @@ void FixTampWall::before_step() {
 void FixTampWall::move(engine::WallMotion motion) {
   wall_.set_motion(std::move(motion), now());
   servo_.on = false;
+  rise_.on = false;
   stops_.clear();
   free_since_ = -1.0;
 }
@@ -248,7 +266,8 @@ void FixTampWall::move(engine::WallMotion motion) {
 int FixTampWall::modify_param(int narg, char** arg) {
   const std::string key = arg[0];
   const bool motion_key = key == "velocity" || key == "hold" || key == "profile" ||
-                          key == "servo" || key == "start_above_bed" || key == "stop_if";
+                          key == "servo" || key == "start_above_bed" || key == "stop_if" ||
+                          key == "rise_to";
   if (!motion_key) return 0;
   if (wall_.shape != engine::WallShape::plane)
     error->all(FLERR, "fix_modify " + std::string(id) + " " + key + ": only a plane moves");
@@ -293,6 +312,18 @@ int FixTampWall::modify_param(int narg, char** arg) {
     m.table = tamp::Table1D(table.x(), std::move(along_z));
     move(std::move(m));
     return 2;
+  }
+  if (key == "rise_to") {
+    need(5, "rise_to Z V A TOL");
+    move(engine::WallMotion{});
+    rise_.to = number(error, arg[1], "the rise's end Z [m]");
+    rise_.speed = number(error, arg[2], "the rise's speed V [m/s]");
+    rise_.deceleration = number(error, arg[3], "the rise's deceleration A [m/s^2]");
+    rise_.tolerance = number(error, arg[4], "the rise's tolerance TOL [m]");
+    if (!(rise_.speed > 0.0) || !(rise_.deceleration > 0.0) || !(rise_.tolerance > 0.0))
+      error->all(FLERR, "fix_modify rise_to: V, A and TOL must be > 0");
+    rise_.on = true;
+    return 5;
   }
   if (key == "stop_if") {
     need(4, "stop_if fz|z|free_time <=|>= VALUE");

@@ -20,10 +20,14 @@
 //   fix_modify ID servo F VMAX TAU     before every step, tamp's pressure servo: the speed into
 //                                      the atoms that closes the error to the force F [N] in TAU
 //                                      [s] at the stiffness the wall meets, within +-VMAX [m/s]
+//   fix_modify ID rise_to Z V A TOL    tamp's ejection: towards the atoms at V [m/s] until Z [m],
+//                                      slowing to sqrt(2 A s) [m/s] at a distance s [m] from Z,
+//                                      and the run ends (the plane held) within TOL [m] of Z
 //   fix_modify ID stop_if Q OP VALUE   end the run before a step (the first included) once Q OP
 //                                      VALUE, Q one of fz (the force on the wall along z, N), z
 //                                      (its position, m), free_time (s, as [6] below), OP <= or >=
-// (velocity, hold, profile and start_above_bed end a servo and the stop conditions.) This is how
+// (velocity, hold, profile, start_above_bed and rise_to end a servo, a rise and the stop
+// conditions.) This is how
 // tamp's stages look at their punch: before every step, the first one included, the conditions
 // that end the stage first, then the servo.
 //
@@ -85,6 +89,10 @@ private:
     double value = 0.0;
   };
   std::vector<Stop> stops_;
+  struct Rise {
+    bool on = false;
+    double to = 0.0, speed = 0.0, deceleration = 0.0, tolerance = 0.0;
+  } rise_;
   bool stopped_ = false; // this fix ended the run (LAMMPS' timeout, reset after it)
   struct Servo {
     bool on = false;

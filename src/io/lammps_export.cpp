@@ -30,11 +30,13 @@ std::vector<std::size_t> segment_steps(const ContactTest& t) {
 }
 
 // Every deck's first lines: SI units, spheres (radius, mass, angular velocity, torque), atoms
-// found by ID, a closed box, and the ghost atoms' velocities (the tangential velocity needs them).
+// found by ID, a closed box that grows with the atoms (an ejected compact rises above the die's
+// rim, beyond the packing's box), and the ghost atoms' velocities (the tangential velocity needs
+// them).
 constexpr const char* kPreamble = "units si\n"
                                   "atom_style sphere\n"
                                   "atom_modify map array\n"
-                                  "boundary f f f\n"
+                                  "boundary m m m\n"
                                   "comm_modify vel yes\n";
 
 // The path's most negative overlap [m]: the neighbour skin must cover it.
@@ -159,15 +161,27 @@ std::string stage_deck(const Model& model, std::size_t k) {
     motion = fmt::format("fix_modify upper velocity {:.17g}\n", release->velocity);
     stop_if("free_time", ">=", release->unloaded_time);
     steps = steps_for(release->max_duration);
+  } else if (const auto* eject = std::get_if<EjectStage>(&stage.spec)) {
+    // The lower punch up to the rim, slowing to rest there (within 1e-4 of the die radius), the
+    // upper punch withdrawing ahead of the compact. At most: the die's height at the speed, and
+    // twice the time to stop, twice over.
+    const double top = model.die.height, v = eject->velocity, a = eject->stop_deceleration;
+    motion = fmt::format("fix_modify upper velocity {:.17g}\n"
+                         "fix_modify lower rise_to {:.17g} {:.17g} {:.17g} {:.17g}\n",
+                         eject->upper_velocity, top, v, a, 1e-4 * model.die.radius);
+    steps = steps_for(2.0 * (top / v + 2.0 * v / a));
+  } else if (const auto* relax = std::get_if<RelaxStage>(&stage.spec)) {
+    motion = "fix_modify upper hold\nfix_modify lower hold\n";
+    steps = steps_for(relax->duration);
   } else {
     throw RunError(fmt::format(
-        "export-lammps: stage {} ({}, line {}) is not exported: the deck runs press, hold and "
-        "release stages from the bed that a packing_file or the case's first fill and settle "
-        "stages (run in tamp) give",
+        "export-lammps: stage {} ({}, line {}) is not exported: the deck runs press, hold, "
+        "release, eject and relax stages from the bed that a packing_file or the case's first "
+        "fill and settle stages (run in tamp) give",
         k + 1, stage.name, stage.line));
   }
   return fmt::format("# stage {}: {}\nvariable stage string {}\n{}run {} post no\n"
-                     "fix_modify upper hold\n",
+                     "fix_modify upper hold\nfix_modify lower hold\n",
                      k + 1, stage.name, stage.name, motion, steps);
 }
 
@@ -319,11 +333,12 @@ std::string lammps_die_deck(const Model& model, const std::string& case_path,
       "variable t equal time\n"
       "variable upper_z equal f_upper[5]\n"
       "variable upper_force equal f_upper[3]\n"
+      "variable lower_z equal f_lower[5]\n"
       "variable lower_force equal -f_lower[3]\n"
       "variable stage string {first}\n"
-      "fix table all print 1 \"${{t}},${{stage}},${{upper_z}},${{upper_force}},${{lower_force}}\" "
-      "file {table} screen no title \"time_s,stage,upper_punch_z_m,upper_punch_force_N,"
-      "lower_punch_force_N\"\n"
+      "fix table all print 1 \"${{t}},${{stage}},${{upper_z}},${{upper_force}},${{lower_z}},"
+      "${{lower_force}}\" file {table} screen no title \"time_s,stage,upper_punch_z_m,"
+      "upper_punch_force_N,lower_punch_z_m,lower_punch_force_N\"\n"
       "thermo 1000\n",
       fmt::arg("punch", punch.name), fmt::arg("wall", wall.name), fmt::arg("r", die.radius),
       fmt::arg("h", die.height), fmt::arg("z", die.upper_punch_z.value_or(die.height)),

@@ -23,12 +23,12 @@ std::string lammps_contact_test_deck(const Model& model, const std::string& case
 // as it is, the die's cylinder and both punch faces as fix tamp/wall, gravity, velocity Verlet
 // (nve/sphere) at the case's time step, and its process: press stages of the upper punch (at a
 // speed or along a profile; to a position, a force or a pressure; with the servo approach),
-// hold stages (position or pressure control) and release stages, each ended by the conditions
-// tamp's stage checks after every step, the punch starting just above the bed (start_gap) as tamp
-// starts it. Each step's time [s], stage, upper punch position [m] and the forces of the bed on
-// both punches [N] go to `table` as CSV (the columns of tamp's timeseries.csv).
-// Throws RunError for what the deck cannot express (fill, settle and the stages after ejection,
-// the lower punch's presses, a periodic box, mass scaling).
+// hold stages (position or pressure control), release, eject and relax stages, each ended by the
+// conditions tamp's stage looks at before every step, the punch starting just above the bed
+// (start_gap) as tamp starts it. Each step's time [s], stage, both punches' positions [m] and the
+// forces of the bed on them [N] go to `table` as CSV (the columns of tamp's timeseries.csv).
+// Throws RunError for what the deck cannot express (fill and settle, the strength tests, the lower
+// punch's presses, a periodic box, mass scaling).
 // Stages before `first_stage` are left out: they made the packing (cli/export_lammps.cpp runs a
 // case's fill and settle in tamp).
 std::string lammps_die_deck(const Model& model, const std::string& case_path,

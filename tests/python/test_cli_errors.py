@@ -79,12 +79,13 @@ if (r.returncode != 0 or not packing.exists() or
 # ... and a stage the deck cannot run is refused by name before anything runs.
 eject_case = work / "eject.toml"
 eject_case.write_text((bad_dir.parent / "small_die.toml").read_text().replace(
-    "[output]", '[[process]]\nstage = "eject"\nvelocity = "10 mm/s"\n\n[output]'))
+    "[output]", '[[process]]\nstage = "eject"\nvelocity = "10 mm/s"\n'
+                '[[process]]\nstage = "diametral"\nvelocity = "20 mm/s"\n\n[output]'))
 r = run("export-lammps", str(eject_case), "--out", str(work / "eject.lmp"))
 checked += 1
-if (r.returncode <= 0 or "(eject, line" not in r.stderr or (work / "eject.lmp").exists() or
+if (r.returncode <= 0 or "(diametral, line" not in r.stderr or (work / "eject.lmp").exists() or
         (work / "eject_fill").exists()):
-    failures.append(f"export-lammps of a case with an eject stage: exit {r.returncode}, stderr {r.stderr.strip()}")
+    failures.append(f"export-lammps of a case with a diametral test: exit {r.returncode}, stderr {r.stderr.strip()}")
 
 # `tamp bench`: one of --pack and --case; a broken case is reported as by `tamp run`; a small case
 # is timed stage by stage.

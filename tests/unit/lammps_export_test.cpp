@@ -116,6 +116,34 @@ max_duration = "0.1 s"
   EXPECT_TRUE(has(d, "run 100000 post no\n"));
 }
 
+TEST_F(LammpsExport, EjectRisesToTheRimAndRelaxHoldsBothPunches) {
+  const std::string d = deck(R"(
+[[process]]
+stage = "press"
+velocity = "50 mm/s"
+target_force = "10 N"
+[[process]]
+stage = "release"
+velocity = "20 mm/s"
+[[process]]
+stage = "eject"
+velocity = "0.2 m/s"
+upper_velocity = "0.4 m/s"
+stop_deceleration = "5 m/s2"
+[[process]]
+stage = "relax"
+duration = "5 ms"
+)");
+  // To the rim at 30 mm, slowing at 5 m/s^2, within 1e-4 of the 4 mm radius; the upper punch away.
+  EXPECT_TRUE(has(d, "fix_modify upper velocity 0.4"));
+  EXPECT_TRUE(has(d, "fix_modify lower rise_to 0.0299999"));
+  EXPECT_TRUE(has(d, " 0.20000000000000001 5 4.0000000000000003e-07\n")) << d;
+  // At most twice (30 mm at 0.2 m/s + twice 0.2/5 s) = 0.46 s of 1 us steps.
+  EXPECT_TRUE(has(d, "run 460000 post no\n"));
+  EXPECT_TRUE(has(d, "variable stage string relax\nfix_modify upper hold\nfix_modify lower hold\n"
+                     "run 5000 post no\n"));
+}
+
 TEST_F(LammpsExport, PressureTargetsAreForcesOnThePunchFace) {
   const std::string d = deck(R"(
 [[process]]
@@ -140,10 +168,13 @@ velocity = "20 mm/s"
 [[process]]
 stage = "eject"
 velocity = "10 mm/s"
+[[process]]
+stage = "diametral"
+velocity = "20 mm/s"
 )");
-    FAIL() << "an eject stage was exported";
+    FAIL() << "a diametral test was exported";
   } catch (const RunError& e) {
-    EXPECT_TRUE(has(e.what(), "stage 3 (eject")) << e.what();
+    EXPECT_TRUE(has(e.what(), "stage 4 (diametral")) << e.what();
   }
   try {
     deck(R"(
