@@ -14,6 +14,7 @@ fewer points, seconds each, with the same checks. The full versions take minutes
 import argparse
 import csv
 import json
+import math
 import pathlib
 import subprocess
 import sys
@@ -43,6 +44,19 @@ class Study:
         if r.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{r.stderr}")
         return out
+
+    def contact(self, case, name, sets):
+        """tamp contact of case's [contact_test] into OUT/name.csv with the --set overrides; returns
+        its rows."""
+        out = self.out / f"{name}.csv"
+        cmd = [self.tamp, "contact", str(case), "--out", str(out)]
+        for s in sets:
+            cmd += ["--set", s]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed:\n{r.stderr}")
+        with out.open() as f:
+            return list(csv.DictReader(f))
 
     def run(self, case, name, sets=()):
         """Runs case into OUT/name with the --set overrides; returns (summary, rows)."""
@@ -144,6 +158,61 @@ def seed_000(st):
     fig.suptitle("Seed 000: LPS in a periodic box (So et al. Figs. 7b, 8)")
     fig.tight_layout()
     fig.savefig(st.out / "seed_000.png", dpi=110)
+    plt.close(fig)
+    seed_000_viscoelastic(st)
+
+
+def seed_000_viscoelastic(st):
+    """So et al. Fig. 9a: the pressing time against the viscoelastic response time. One LPS contact
+    of the law in its viscoelastic mode (F_th = 0, t_rel the Maxwell time, no fusion, no damping:
+    restitution 1, so that only the law relaxes) pressed to
+    20 um and back, each way in the time t_p; t_p / t_rel from 0.1 to 100, and t_rel = 1 s for the
+    elastic limit. A Maxwell element of a linear spring gives F_peak / F_elastic = (1 - e^-r) / r."""
+    case = HERE.parent / "die_so_equilibrium.toml"
+    t_rel, depth = 20e-6, 20e-6
+    law = "contacts[0].so_equilibrium"
+
+    def press(name, ratio, relaxation):
+        rate = depth / (ratio * t_rel)
+        rows = st.contact(case, name, [
+            f"{law}.mode=viscoelastic", f"{law}.relaxation_time={relaxation!r}",
+            "contacts[0].restitution=1.0",
+            "materials.lps.fuses=false", "contact_test.time_step=\"0.05 us\"",
+            f"contact_test.path=[{{ overlap = {depth!r}, rate = {rate!r} }}, "
+            f"{{ overlap = 0.0, rate = {rate!r} }}]"])
+        return ([float(r["overlap_m"]) for r in rows], [float(r["normal_force_N"]) for r in rows])
+
+    ratios = [0.1, 1.0, 10.0, 100.0]
+    elastic = max(press("fig9_elastic", 1.0, 1.0)[1])
+    curves = {r: press(f"fig9_ratio_{r:g}", r, t_rel) for r in ratios}
+    peak = [max(curves[r][1]) / elastic for r in ratios]
+    maxwell = [(1.0 - math.exp(-r)) / r for r in ratios]
+    st.check("000: a press slow against the viscoelastic time relaxes the contact force (Fig. 9)",
+             peak == sorted(peak, reverse=True) and peak[0] > 0.9 and peak[-1] < 0.05,
+             "F_peak / F_elastic " + ", ".join(f"{p:.3f} at t_p/t_rel = {r:g}" for p, r in zip(peak, ratios)))
+    st.lines.append("Viscoelastic contact (Fig. 9a): one LPS contact pressed to 20 um and back, each way in "
+                    "t_p, Maxwell time t_rel = 20 us:")
+    st.lines.append("")
+    st.table(["t_p / t_rel", "F_peak / F_elastic", "Maxwell element, linear spring"],
+             [[f"{r:g}", f"{p:.3f}", f"{m:.3f}"] for r, p, m in zip(ratios, peak, maxwell)])
+
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for r in ratios:
+        overlap, force = curves[r]
+        ax[0].plot([o * 1e6 for o in overlap], force, label=f"t_p / t_rel = {r:g}")
+    ax[0].set_xlabel("overlap [um]")
+    ax[0].set_ylabel("normal force [N]")
+    ax[0].legend()
+    ax[1].semilogx(ratios, peak, "o-", label="tamp, So et al. law (viscoelastic)")
+    fine = [10 ** (k / 20.0) for k in range(-20, 41)]
+    ax[1].semilogx(fine, [(1.0 - math.exp(-r)) / r for r in fine], "--",
+                   label="Maxwell element, linear spring")
+    ax[1].set_xlabel("pressing time / viscoelastic time t_p / t_rel [-]")
+    ax[1].set_ylabel("F_peak / F_elastic [-]")
+    ax[1].legend()
+    fig.suptitle("Seed 000: pressing time against the viscoelastic response time (So et al. Fig. 9a)")
+    fig.tight_layout()
+    fig.savefig(st.out / "seed_000_viscoelastic.png", dpi=110)
     plt.close(fig)
 
 
