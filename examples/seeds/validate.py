@@ -214,6 +214,47 @@ def seed_000_viscoelastic(st):
     fig.tight_layout()
     fig.savefig(st.out / "seed_000_viscoelastic.png", dpi=110)
     plt.close(fig)
+    if not st.reduced:
+        seed_000_viscoelastic_bed(st)
+
+
+def seed_000_viscoelastic_bed(st):
+    """So et al. Fig. 9b: the same on the compaction. The periodic LPS box in the law's viscoelastic
+    mode, pressed from 2 to 100 MPa at 1 m/s (about 1-2 ms), for Maxwell times from 2 us to 2 ms:
+    a bed whose contacts relax within the press compacts further at the same pressure. Full runs
+    only (4 runs of 3-6 s even at 150 particles)."""
+    case = "000_lps_periodic.toml"
+    law = ["contacts[0].so_equilibrium", "contacts[1].so_equilibrium"]
+    times = {"2 us": 2e-6, "20 us": 2e-5, "200 us": 2e-4, "2 ms": 2e-3}
+    results = {}
+    for label, t_rel in times.items():
+        sets = ["powder.count=150", "die.width_x=\"5 mm\"", "process[2].target_pressure=\"100 MPa\""]
+        sets += [f"{k}.mode=viscoelastic" for k in law] + [f"{k}.relaxation_time={t_rel!r}" for k in law]
+        s, rows = st.run(case, f"fig9b_{label.replace(' ', '')}", sets)
+        second = [x for x in s["stages"] if x["stage"] == "press"][1]
+        press = [r for r in stage_rows(rows, "press") if float(r["time_s"]) >= second["start_s"]]
+        results[label] = (second["end_s"] - second["start_s"], col(press, "mean_punch_pressure_Pa"),
+                          col(press, "relative_density"))
+    final = [results[k][2][-1] for k in times]
+    st.check("000: a bed whose contacts relax within the press compacts further (Fig. 9b)",
+             final == sorted(final, reverse=True) and final[0] - final[-1] > 0.1,
+             ", ".join(f"{d:.3f} at t_rel = {k}" for d, k in zip(final, times)) + " (100 MPa)")
+    st.lines.append("Viscoelastic bed (Fig. 9b): the periodic box pressed from 2 to 100 MPa at 1 m/s:")
+    st.lines.append("")
+    st.table(["t_rel", "press time t_p [ms]", "t_p / t_rel", "solid fraction at 100 MPa"],
+             [[k, f"{results[k][0] * 1e3:.2f}", f"{results[k][0] / t:.3g}", f"{results[k][2][-1]:.3f}"]
+              for k, t in times.items()])
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, t in times.items():
+        tp, pressure, density = results[k]
+        ax.plot([p / 1e6 for p in pressure], density, label=f"t_rel = {k} (t_p / t_rel = {tp / t:.3g})")
+    ax.set_xlabel("mean punch pressure [MPa]")
+    ax.set_ylabel("solid fraction [-]")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title("Seed 000: viscoelastic bed pressed at 1 m/s (So et al. Fig. 9b)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(st.out / "seed_000_viscoelastic_bed.png", dpi=110)
+    plt.close(fig)
 
 
 # ------------------------------------------------------------------------------------------------
