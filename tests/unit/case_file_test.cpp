@@ -337,3 +337,17 @@ TEST(CaseFile, BadOverridesNameTheCommandLine) {
   ASSERT_EQ(ps.size(), 2u) << dump(ps);
   for (const auto& p : ps) EXPECT_EQ(p.file.rfind("case.toml, --set ", 0), 0u) << dump(ps);
 }
+
+// [output] packing writes spheres of one material: a bed of clumps is refused at the key.
+TEST(CaseFile, PackingOutputOfClumpsIsRefused) {
+  try {
+    io::load_case(std::string(TAMP_TEST_DATA) + "/clump_die.toml", {"output.packing=true"});
+    FAIL() << "a packing of clumps was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("output.packing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("clumps"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(
+      io::load_case(std::string(TAMP_TEST_DATA) + "/small_die.toml", {"output.packing=true"})
+          .output.packing);
+}
