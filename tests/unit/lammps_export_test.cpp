@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/diagnostics.hpp"
@@ -15,29 +16,12 @@ using namespace tamp;
 
 namespace {
 
-const char* kHead = R"(
-[simulation]
-time_step = "1 us"
-[materials.powder]
-density = 2500.0
-youngs_modulus = "100 MPa"
-poisson_ratio = 0.3
-[materials.steel]
-density = 7850.0
-youngs_modulus = 2.1e11
-poisson_ratio = 0.3
-[[contacts]]
-pair = ["powder", "powder"]
-normal = "hertz_mindlin"
-restitution = 0.5
-friction = 0.5
-rolling_friction = 0.0
-[[contacts]]
-pair = ["powder", "steel"]
-normal = "hertz_mindlin"
-restitution = 0.5
-friction = 0.3
-rolling_friction = 0.0
+// The materials and laws of the system tests' small die, with this test's powder (a packing) and
+// die; the time step of 1 us (simulation.time_step below) makes the run lengths round numbers.
+std::string head() {
+  std::ifstream in(std::string(TAMP_TEST_DATA) + "/small_die.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return text.substr(0, text.find("[powder]")) + R"(
 [powder]
 material = "powder"
 packing_file = "packing.data"
@@ -46,6 +30,7 @@ radius = "4 mm"
 height = "30 mm"
 material = "steel"
 )";
+}
 
 class LammpsExport : public ::testing::Test {
 protected:
@@ -61,8 +46,9 @@ protected:
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   io::Model model(const std::string& process, const std::vector<std::string>& sets = {}) {
-    return io::parse_case(std::string(kHead) + process, (dir_ / "case.toml").string(),
-                          dir_.string(), sets);
+    std::vector<std::string> all = sets;
+    all.push_back("simulation.time_step=\"1 us\"");
+    return io::parse_case(head() + process, (dir_ / "case.toml").string(), dir_.string(), all);
   }
   std::string deck(const std::string& process, const std::vector<std::string>& sets = {}) {
     return io::lammps_die_deck(model(process, sets), (dir_ / "case.toml").string(), sets,
