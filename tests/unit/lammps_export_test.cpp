@@ -57,6 +57,23 @@ protected:
   std::filesystem::path dir_;
 };
 
+// A press to 10 N, and the release after it: the start of most of the processes below.
+constexpr const char* kPress = R"(
+[[process]]
+stage = "press"
+velocity = "50 mm/s"
+target_force = "10 N"
+)";
+constexpr const char* kPressAndRelease = R"(
+[[process]]
+stage = "press"
+velocity = "50 mm/s"
+target_force = "10 N"
+[[process]]
+stage = "release"
+velocity = "20 mm/s"
+)";
+
 bool has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -103,14 +120,7 @@ max_duration = "0.1 s"
 }
 
 TEST_F(LammpsExport, EjectRisesToTheRimAndRelaxHoldsBothPunches) {
-  const std::string d = deck(R"(
-[[process]]
-stage = "press"
-velocity = "50 mm/s"
-target_force = "10 N"
-[[process]]
-stage = "release"
-velocity = "20 mm/s"
+  const std::string d = deck(std::string(kPressAndRelease) + R"(
 [[process]]
 stage = "eject"
 velocity = "0.2 m/s"
@@ -143,14 +153,7 @@ target_pressure = "1 MPa"
 
 TEST_F(LammpsExport, StagesItCannotRunAreRefusedByName) {
   try {
-    deck(R"(
-[[process]]
-stage = "press"
-velocity = "50 mm/s"
-target_force = "10 N"
-[[process]]
-stage = "release"
-velocity = "20 mm/s"
+    deck(std::string(kPressAndRelease) + R"(
 [[process]]
 stage = "eject"
 velocity = "10 mm/s"
@@ -177,11 +180,7 @@ target_force = "10 N"
 }
 
 TEST_F(LammpsExport, OverridesReachPairStyleAsSingleArguments) {
-  const std::string d = deck(R"(
-[[process]]
-stage = "press"
-velocity = "50 mm/s"
-target_force = "10 N"
+  const std::string d = deck(std::string(kPress) + R"(
 )",
                              {"contacts[0].friction=0.4", "die.radius=\"5 mm\""});
   EXPECT_TRUE(has(d, "case.toml contacts[0].friction=0.4 'die.radius=\"5 mm\"'\n")) << d;
