@@ -59,20 +59,12 @@ struct Jkr {
   }
 
   // The contact radius on the stable branch: the largest root x = sqrt(a) of
-  // x^4 - c R* x - R* delta = 0, c = sqrt(4 pi gamma/E*). The quartic is convex for x > 0, so
-  // Newton from the right of the root converges monotonically, and from a point left of it on the
-  // rising part (where the stable root of another overlap lies) its first step lands right of it.
-  // `previous` is the contact radius of the last step, if any: the overlap changes little in a
-  // step, and Newton from there takes two or three steps instead of about eight from the bound.
-  static double contact_radius(const Params& p, double r_eff, double delta,
-                               double previous = 0.0) noexcept {
+  // x^4 - c R* x - R* delta = 0, c = sqrt(4 pi gamma/E*). Newton from the right of the root
+  // converges monotonically (the quartic is convex for x > 0).
+  static double contact_radius(const Params& p, double r_eff, double delta) noexcept {
     const double c = std::sqrt(4.0 * M_PI * p.gamma / p.e_eff);
     double x = std::max(std::cbrt(2.0 * c * r_eff),
                         std::sqrt(std::sqrt(2.0 * r_eff * std::max(delta, 0.0))));
-    if (previous > 0.0) {
-      const double w = std::sqrt(previous);
-      if (4.0 * w * w * w > c * r_eff) x = w; // on the rising part: a safe start
-    }
     for (int it = 0; it < 60; ++it) {
       const double g = x * x * x * x - c * r_eff * x - r_eff * delta;
       const double dg = 4.0 * x * x * x - c * r_eff;
@@ -109,8 +101,7 @@ inline std::pair<ContactForce, Jkr::State> evaluate(const Jkr::Params& p, const 
   // The break is at a negative overlap (delta_c < 0): a compressed contact need not compute it.
   if (next.bonded == 0.0 || (d < 0.0 && d < Jkr::separation(p, k.r_eff)))
     return {ContactForce{}, Jkr::State{}};
-  const double a =
-      p.gamma > 0.0 ? Jkr::contact_radius(p, k.r_eff, d, s.radius) : std::sqrt(k.r_eff * d);
+  const double a = p.gamma > 0.0 ? Jkr::contact_radius(p, k.r_eff, d) : std::sqrt(k.r_eff * d);
   next.radius = a;
   const double repulsive = 4.0 * p.e_eff * a * a * a / (3.0 * k.r_eff);
   const double elastic = -4.0 * std::sqrt(M_PI * p.gamma * p.e_eff) * a * std::sqrt(a) + repulsive;

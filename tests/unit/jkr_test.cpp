@@ -140,20 +140,3 @@ TEST(Jkr, EngineKeepsABondedPairBeyondContactUntilItBreaks) {
   EXPECT_TRUE(held_apart);
   EXPECT_EQ(w.touching_pairs(), 0u);
 }
-
-// The contact radius found from the last step's radius (the warm start of evaluate) is the one
-// found from the bound, whichever side of the root the last radius lies on, and a start on the
-// unstable part of the quartic is not taken.
-TEST(Jkr, ContactRadiusFromTheLastRadiusIsTheSameRoot) {
-  const auto p = params(1.5);
-  const double r = 2.5e-4;
-  const double dc = Jkr::separation(p, r);
-  const double a_min = std::cbrt(M_PI * p.gamma * r * r / (4.0 * p.e_eff)); // x^3 = c R*/4
-  for (int k = 0; k <= 400; ++k) {
-    const double d = dc + (2e-6 - dc) * k / 400.0;
-    const double cold = Jkr::contact_radius(p, r, d);
-    for (const double previous : {0.5 * cold, 0.99 * cold, 1.01 * cold, 3.0 * cold, 0.5 * a_min})
-      EXPECT_NEAR(Jkr::contact_radius(p, r, d, previous), cold, 1e-13 * cold)
-          << "overlap " << d << ", last radius " << previous;
-  }
-}
