@@ -26,15 +26,15 @@ std::vector<contact::Kinematics> random_contacts() {
   return ks;
 }
 
-// Evaluates one law on 1024 random contacts through the engine's dispatch (the variant), as the
-// force loop does.
+// Evaluates one law on 1024 random contacts through the engine's dispatch, with the histories in
+// slots of the law's width, as the force loop does.
 void run_law(benchmark::State& state, const contact::ContactModel& model) {
   const auto ks = random_contacts();
-  std::vector<contact::LawState> s(ks.size());
+  const std::size_t words = contact::state_words(model.law);
+  std::vector<double> s(ks.size() * words, 0.0);
   for (auto _ : state) {
     for (std::size_t c = 0; c < ks.size(); ++c) {
-      const auto [f, next] = contact::evaluate(model, s[c], ks[c]);
-      s[c] = next;
+      const auto f = contact::evaluate_and_commit(model, s.data() + c * words, ks[c]);
       benchmark::DoNotOptimize(f);
     }
   }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <string>
 #include <type_traits>
 
@@ -32,17 +31,9 @@ namespace {
 
 constexpr const char* kHistoryFixId = "NEIGH_HISTORY_TAMP";
 
-// Every law's State fits the history and starts with its tangential spring.
-template <class Law> constexpr bool fits_history() {
-  using State = typename Law::State;
-  return std::is_trivially_copyable_v<State> &&
-         sizeof(State) <= PairTamp::kHistory * sizeof(double) &&
-         sizeof(State) % sizeof(double) == 0 && offsetof(State, xi) == 0;
-}
-static_assert(fits_history<contact::HertzMindlin>() && fits_history<contact::Luding>() &&
-              fits_history<contact::Eepa>() && fits_history<contact::Jkr>() &&
-              fits_history<contact::SoEquilibrium>() && fits_history<contact::Storakers>() &&
-              fits_history<contact::Tabulated>());
+// Every law's State fits the history slot (contact/contact_model.hpp), its tangential spring
+// first.
+static_assert(static_cast<std::size_t>(PairTamp::kHistory) >= contact::kMaxStateWords);
 
 Vec3 vec(const double* a) {
   return {a[0], a[1], a[2]};
@@ -63,11 +54,9 @@ PairTamp::Evaluated PairTamp::evaluate_in_history(const contact::ContactModel& m
   return std::visit(
       [&](const auto& p) -> Evaluated {
         using State = typename std::decay_t<decltype(p)>::Law::State;
-        State s;
-        std::memcpy(static_cast<void*>(&s), history, sizeof(State));
-        const auto [f, next] = evaluate(p, s, k);
-        if (commit) std::memcpy(history, &next, sizeof(State));
-        return {f, contact::still_bonded(contact::LawState{next})};
+        const auto [f, next] = evaluate(p, contact::load_state<State>(history), k);
+        if (commit) contact::store_state(history, next);
+        return {f, contact::still_bonded(next)};
       },
       m.law);
 }

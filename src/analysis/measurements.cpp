@@ -72,9 +72,10 @@ std::vector<ClassStatistics> class_statistics(const engine::World& world) {
     }
   }
   std::vector<std::size_t> walls(out.size(), 0);
-  for (std::size_t w = 0; w < world.walls.size(); ++w)
-    for (std::size_t i = 0; i < p.size(); ++i)
-      walls[class_of[i]] += world.wall_contacts(w).touching[i];
+  for (std::size_t w = 0; w < world.walls.size(); ++w) {
+    const auto& wc = world.wall_contacts(w);
+    for (std::size_t e = 0; e < wc.size(); ++e) walls[class_of[wc.particle[e]]] += wc.touching[e];
+  }
   for (std::size_t k = 0; k < out.size(); ++k) {
     const auto n = static_cast<double>(out[k].particles);
     out[k].coordination = static_cast<double>(ends[k]) / n;
@@ -105,8 +106,9 @@ std::vector<PairStatistics> pair_statistics(const engine::World& world) {
       add(p.material[c.pairs[q].i], p.material[c.pairs[q].j], false, c.normal_force[q]);
   for (std::size_t w = 0; w < world.walls.size(); ++w) {
     const auto& wc = world.wall_contacts(w);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (wc.touching[i]) add(p.material[i], world.walls[w].material, true, wc.normal_force[i]);
+    for (std::size_t e = 0; e < wc.size(); ++e)
+      if (wc.touching[e])
+        add(p.material[wc.particle[e]], world.walls[w].material, true, wc.normal_force[e]);
   }
   for (auto& s : out) s.mean_normal_force /= static_cast<double>(s.contacts);
   std::sort(out.begin(), out.end(), [](const PairStatistics& x, const PairStatistics& y) {
@@ -131,10 +133,11 @@ BedStress bed_stress(const engine::World& world, double volume) {
       add(c.force_on_j[k], world.settings().periodic.image(p.x[c.pairs[k].j] - p.x[c.pairs[k].i]));
   for (std::size_t w = 0; w < world.walls.size(); ++w) {
     const auto& wc = world.wall_contacts(w);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!wc.touching[i]) continue;
+    for (std::size_t e = 0; e < wc.size(); ++e) {
+      if (!wc.touching[e]) continue;
+      const std::size_t i = wc.particle[e];
       const engine::WallGap g = engine::wall_gap(world.walls[w], p.x[i], p.radius[i]);
-      add(wc.force_on_wall[i], (p.radius[i] - 0.5 * g.overlap) * g.normal);
+      add(wc.force_on_wall[e], (p.radius[i] - 0.5 * g.overlap) * g.normal);
     }
   }
   s.xx = t[0][0] / volume, s.yy = t[1][1] / volume, s.zz = t[2][2] / volume;

@@ -2,6 +2,9 @@
 // The resolved law of one material pair (particle-particle or particle-wall). Laws are a closed
 // std::variant, so adding a law adds one alternative, not a type per combination. Each law's
 // Params names its law (Params::Law), whose State is the per-contact history.
+#include <array>
+#include <cstddef>
+#include <cstring>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -20,10 +23,44 @@ namespace tamp::contact {
 
 using Law = std::variant<HertzMindlin::Params, Luding::Params, Eepa::Params, Jkr::Params,
                          SoEquilibrium::Params, Storakers::Params, Tabulated::Params>;
-// A value-initialised LawState (the first alternative) means "no history yet" for every law.
-using LawState = std::variant<HertzMindlin::State, Luding::State, Eepa::State, Jkr::State,
-                              SoEquilibrium::State, Storakers::State, Tabulated::State>;
-static_assert(std::is_trivially_copyable_v<LawState>, "checkpoints copy contact states as bytes");
+
+// A contact's history is stored as raw words (doubles), not as a variant: each law's State is a
+// struct of doubles that starts with the tangential spring xi, and all-zero words are a fresh
+// State of every law. The engine keeps its contacts' histories at the size of the largest State
+// among the laws in use (engine/law_state_array.hpp): 3 words for Hertz-Mindlin instead of the
+// 72-byte variant, which made the force loop move three times the bytes it needed.
+inline constexpr std::size_t kMaxStateWords = 8;
+// One contact's history outside the engine's arrays (the single-contact lab, tests).
+using StateSlot = std::array<double, kMaxStateWords>;
+
+template <class Law> constexpr bool fits_state_slot() {
+  using State = typename Law::State;
+  return std::is_trivially_copyable_v<State> && std::is_standard_layout_v<State> &&
+         sizeof(State) % sizeof(double) == 0 && sizeof(State) <= sizeof(StateSlot) &&
+         offsetof(State, xi) == 0;
+}
+static_assert(fits_state_slot<HertzMindlin>() && fits_state_slot<Luding>() &&
+                  fits_state_slot<Eepa>() && fits_state_slot<Jkr>() &&
+                  fits_state_slot<SoEquilibrium>() && fits_state_slot<Storakers>() &&
+                  fits_state_slot<Tabulated>(),
+              "every law's State is a run of doubles that fits a slot, its spring first");
+
+template <class State> State load_state(const double* slot) noexcept {
+  State s;
+  std::memcpy(static_cast<void*>(&s), slot, sizeof(State));
+  return s;
+}
+template <class State> void store_state(double* slot, const State& s) noexcept {
+  std::memcpy(slot, &s, sizeof(State));
+}
+
+// False once a cohesive contact has broken (its law returned a fresh state).
+template <class State> bool still_bonded(const State& s) noexcept {
+  if constexpr (std::is_same_v<State, Jkr::State> || std::is_same_v<State, Storakers::State>)
+    return s.bonded != 0.0;
+  else
+    return true;
+}
 
 struct ContactModel {
   Law law;
@@ -53,77 +90,66 @@ struct ContactModel {
   }
 };
 
-inline std::pair<ContactForce, LawState> evaluate(const ContactModel& m, const LawState& s,
-                                                  const Kinematics& k) noexcept {
-  return std::visit(
-      [&](const auto& p) -> std::pair<ContactForce, LawState> {
-        using State = typename std::decay_t<decltype(p)>::Law::State;
-        const State* own = std::get_if<State>(&s);
-        const auto [f, next] = evaluate(p, own ? *own : State{}, k);
-        return {f, LawState{next}};
-      },
-      m.law);
-}
-
 namespace detail {
 template <std::size_t I>
-[[gnu::always_inline]] inline ContactForce commit_alternative(const ContactModel& m, LawState& s,
+[[gnu::always_inline]] inline ContactForce commit_alternative(const ContactModel& m, double* slot,
                                                               const Kinematics& k) noexcept {
   using P = std::variant_alternative_t<I, Law>;
   using State = typename P::Law::State;
   const P& p = *std::get_if<I>(&m.law);
-  State* own = std::get_if<State>(&s);
-  if (!own) own = &s.emplace<State>(); // a fresh contact of this law
-  const auto [f, next] = evaluate(p, *own, k);
-  *own = next;
+  const auto [f, next] = evaluate(p, load_state<State>(slot), k);
+  store_state(slot, next);
   return f;
 }
 } // namespace detail
 
-// The engine's evaluate-and-commit: the same law functions as evaluate() above, dispatched by a
-// switch that the compiler inlines into the force loop, with the history updated in place (a
-// std::visit returning the whole variant was not inlined and cost 17 % of the die benchmark).
-[[gnu::always_inline]] inline ContactForce evaluate_and_commit(const ContactModel& m, LawState& s,
+// The engine's evaluate-and-commit: each law's own function, dispatched by a switch that the
+// compiler inlines into the force loop, with the history updated in place (a std::visit
+// returning a whole variant was not inlined and cost 17 % of the die benchmark).
+[[gnu::always_inline]] inline ContactForce evaluate_and_commit(const ContactModel& m, double* slot,
                                                                const Kinematics& k) noexcept {
   static_assert(std::variant_size_v<Law> == 7, "add the new law to this switch");
   switch (m.law.index()) {
   case 0:
-    return detail::commit_alternative<0>(m, s, k);
+    return detail::commit_alternative<0>(m, slot, k);
   case 1:
-    return detail::commit_alternative<1>(m, s, k);
+    return detail::commit_alternative<1>(m, slot, k);
   case 2:
-    return detail::commit_alternative<2>(m, s, k);
+    return detail::commit_alternative<2>(m, slot, k);
   case 3:
-    return detail::commit_alternative<3>(m, s, k);
+    return detail::commit_alternative<3>(m, slot, k);
   case 4:
-    return detail::commit_alternative<4>(m, s, k);
+    return detail::commit_alternative<4>(m, slot, k);
   case 5:
-    return detail::commit_alternative<5>(m, s, k);
+    return detail::commit_alternative<5>(m, slot, k);
   default:
-    return detail::commit_alternative<6>(m, s, k);
+    return detail::commit_alternative<6>(m, slot, k);
   }
+}
+
+// The number of words of the law's State.
+inline std::size_t state_words(const Law& law) noexcept {
+  return std::visit(
+      [](const auto& p) { return sizeof(typename std::decay_t<decltype(p)>::Law::State) / 8; },
+      law);
+}
+
+// False once a cohesive contact of model m has broken.
+inline bool still_bonded(const ContactModel& m, const double* slot) noexcept {
+  if (std::holds_alternative<Jkr::Params>(m.law)) return still_bonded(load_state<Jkr::State>(slot));
+  if (std::holds_alternative<Storakers::Params>(m.law))
+    return still_bonded(load_state<Storakers::State>(slot));
+  return true;
 }
 
 // The history as seen from the other body (i and j swapped): the tangential spring is the
 // displacement of j relative to i, so it changes sign; scalar histories do not.
-inline LawState swapped(const LawState& s) noexcept {
-  return std::visit(
-      [](auto st) -> LawState {
-        st.xi = -st.xi;
-        return st;
-      },
-      s);
+inline void swap_sides(double* slot) noexcept {
+  for (int c = 0; c < 3; ++c) slot[c] = -slot[c];
 }
 
-// False once a cohesive contact has broken (its law returned a fresh state).
-inline bool still_bonded(const LawState& s) noexcept {
-  if (const auto* j = std::get_if<Jkr::State>(&s)) return j->bonded != 0.0;
-  if (const auto* b = std::get_if<Storakers::State>(&s)) return b->bonded != 0.0;
-  return true;
-}
-
-inline Vec3 tangential_spring_of(const LawState& s) noexcept {
-  return std::visit([](const auto& st) { return st.xi; }, s);
+inline Vec3 tangential_spring_of(const double* slot) noexcept {
+  return {slot[0], slot[1], slot[2]};
 }
 
 } // namespace tamp::contact

@@ -20,23 +20,15 @@ inline std::vector<std::string> state_names(const Law& law) {
       law);
 }
 
-inline std::vector<double> state_values(const LawState& s) {
+// The state variables of a contact of law `law` whose history is in `slot`.
+inline std::vector<double> state_values(const Law& law, const double* slot) {
   return std::visit(
-      [](const auto& st) {
-        using S = std::decay_t<decltype(st)>;
-        std::vector<double> out;
-        auto add = [&](const auto& values) {
-          for (const double v : values) out.push_back(v);
-        };
-        if constexpr (std::is_same_v<S, Luding::State>) add(Luding::state_values(st));
-        if constexpr (std::is_same_v<S, Eepa::State>) add(Eepa::state_values(st));
-        if constexpr (std::is_same_v<S, Jkr::State>) add(Jkr::state_values(st));
-        if constexpr (std::is_same_v<S, SoEquilibrium::State>) add(SoEquilibrium::state_values(st));
-        if constexpr (std::is_same_v<S, Storakers::State>) add(Storakers::state_values(st));
-        if constexpr (std::is_same_v<S, Tabulated::State>) add(Tabulated::state_values(st));
-        return out;
+      [&](const auto& p) {
+        using L = typename std::decay_t<decltype(p)>::Law;
+        const auto values = L::state_values(load_state<typename L::State>(slot));
+        return std::vector<double>(values.begin(), values.end());
       },
-      s);
+      law);
 }
 
 } // namespace tamp::contact

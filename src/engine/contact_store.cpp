@@ -6,14 +6,15 @@
 namespace tamp::engine {
 
 void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles) {
-  std::vector<contact::LawState> new_state(new_pairs.size());
+  LawStateArray new_state(state.words());
+  new_state.assign(new_pairs.size());
   std::vector<std::uint8_t> new_touching(new_pairs.size(), 0);
   // Both lists are sorted: one merge pass carries the history over.
   std::size_t a = 0;
   for (std::size_t b = 0; b < new_pairs.size(); ++b) {
     while (a < pairs.size() && pairs[a] < new_pairs[b]) ++a;
     if (a < pairs.size() && pairs[a] == new_pairs[b]) {
-      new_state[b] = state[a];
+      new_state.copy_from(b, state, a);
       new_touching[b] = touching[a];
     }
   }
@@ -49,7 +50,7 @@ void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
     if (a == kRemoved || b == kRemoved) continue;
     if (a > b) {
       std::swap(a, b);
-      state[k] = contact::swapped(state[k]);
+      contact::swap_sides(state[k]);
     }
     renamed.push_back({a, b});
     source.push_back(static_cast<std::uint32_t>(k));
@@ -60,15 +61,15 @@ void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
             [&](std::uint32_t x, std::uint32_t y) { return renamed[x] < renamed[y]; });
   const std::size_t np = renamed.size();
   std::vector<PairIndex> sorted_pairs(np);
-  std::vector<contact::LawState> sorted_state(np);
+  std::vector<std::uint32_t> sorted_source(np);
   std::vector<std::uint8_t> sorted_touching(np);
   for (std::size_t k = 0; k < np; ++k) {
     sorted_pairs[k] = renamed[order[k]];
-    sorted_state[k] = state[source[order[k]]];
+    sorted_source[k] = source[order[k]];
     sorted_touching[k] = touching[source[order[k]]];
   }
   pairs.swap(sorted_pairs);
-  state.swap(sorted_state);
+  state.permute(sorted_source);
   touching.swap(sorted_touching);
   // The per-step results and the CSR lists are rebuilt by the rebuild() that follows.
 }

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "contact/contact_model.hpp"
+#include "engine/law_state_array.hpp"
 #include "engine/neighbour_search.hpp"
 
 namespace tamp::engine {
@@ -14,7 +14,7 @@ struct ContactStore {
   static constexpr std::uint32_t kRemoved = 0xffffffffu; // in renumber(): the particle is gone
 
   std::vector<PairIndex> pairs;
-  std::vector<contact::LawState> state;
+  LawStateArray state; // the World sets its width to its laws'
   std::vector<std::uint8_t> touching;
   // Results of the last force evaluation.
   std::vector<Vec3> force_on_j; // the force on i is its negative

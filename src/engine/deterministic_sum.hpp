@@ -29,19 +29,20 @@ template <class T, class F> T deterministic_sum(std::size_t n, F term) {
   return total;
 }
 
-// The same sum when term(i) is exactly zero for every i of 0 .. n-1 not in `indices` (sorted):
-// the same blocks of i, each summed in order; the zeros left out change no bit (a sum that starts
+// The same sum as deterministic_sum(n, ...) of the terms of entries, where entry k is item
+// indices[k] (increasing) with term(k), and every other item of 0 .. n-1 is exactly zero: the
+// same blocks of items, each summed in order; the zeros left out change no bit (a sum that starts
 // at +0 never becomes -0).
 template <class T, class F>
 T deterministic_sum_over(const std::vector<std::uint32_t>& indices, std::size_t n, F term) {
   const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
   if (blocks <= 1) {
     T s{};
-    for (const std::uint32_t i : indices) s += term(i);
+    for (std::size_t k = 0; k < indices.size(); ++k) s += term(k);
     return T{} + s;
   }
   std::vector<T> partial(blocks, T{});
-  for (const std::uint32_t i : indices) partial[i / kSumBlock] += term(i);
+  for (std::size_t k = 0; k < indices.size(); ++k) partial[indices[k] / kSumBlock] += term(k);
   T total{};
   for (const T& p : partial) total += p;
   return total;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <numeric>
 
 #include "core/diagnostics.hpp"
 #include "engine/contact_geometry.hpp"
@@ -19,33 +20,27 @@ constexpr std::int64_t kReorderEvery = 20;
 World::World(EngineSettings settings, std::size_t n_materials,
              std::vector<contact::ContactModel> models, std::vector<int> model_of_pair)
     : settings_(settings), n_materials_(n_materials), models_(std::move(models)),
-      model_of_pair_(std::move(model_of_pair)) {
-  for (const auto& m : models_) cohesive_ = cohesive_ || m.acts_beyond_contact();
+      model_of_pair_(std::move(model_of_pair)), state_words_(1) {
+  for (const auto& m : models_) {
+    cohesive_ = cohesive_ || m.acts_beyond_contact();
+    state_words_ = std::max(state_words_, contact::state_words(m.law));
+  }
+  contacts_.state.set_words(state_words_);
 }
 
 void World::add_wall(Wall w) {
   walls.push_back(std::move(w));
-  WallContacts wc;
-  const std::size_t n = particles.size();
-  wc.state.resize(n);
-  wc.touching.assign(n, 0);
-  wc.force_on_wall.assign(n, Vec3{});
-  wc.normal_force.assign(n, 0.0);
-  wc.stiffness.assign(n, 0.0);
+  WallContacts wc; // no entries until the next force evaluation lists them
+  wc.state.set_words(state_words_);
   wall_contacts_.push_back(std::move(wc));
+  wall_reach_valid_ = false;
   forces_valid_ = false;
 }
 
 void World::add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                          std::uint16_t material) {
   particles.add(id, x, radius, density * settings_.mass_scale, material);
-  for (auto& wc : wall_contacts_) {
-    wc.state.emplace_back();
-    wc.touching.push_back(0);
-    wc.force_on_wall.push_back({});
-    wc.normal_force.push_back(0.0);
-    wc.stiffness.push_back(0.0);
-  }
+  wall_reach_valid_ = false; // the walls' entries are listed again
   rebuild_pending_ = true;
   forces_valid_ = false;
 }
@@ -233,10 +228,7 @@ void World::apply_order(const std::vector<std::uint32_t>& order) {
   permute(p.x), permute(p.v), permute(p.omega), permute(p.force), permute(p.torque);
   permute(p.radius), permute(p.mass), permute(p.inertia), permute(p.material), permute(p.id);
   permute(p.attached), permute(p.body), permute(p.member), permute(p.share), permute(p.volume);
-  for (auto& wc : wall_contacts_) {
-    permute(wc.state), permute(wc.touching), permute(wc.force_on_wall), permute(wc.normal_force);
-    permute(wc.stiffness);
-  }
+  for (auto& wc : wall_contacts_) wc.renumber(new_of);
   if (x_at_build_.size() == n)
     permute(x_at_build_);
   else
@@ -265,7 +257,10 @@ Vec3 World::attached_force(std::size_t w) const {
   for (const std::size_t i : attached_slots_) {
     if (particles.attached[i] != static_cast<std::int32_t>(w)) continue;
     f += particles.force[i] - particles.mass[i] * g;
-    for (const auto& wc : wall_contacts_) f += wc.force_on_wall[i];
+    for (const auto& wc : wall_contacts_) {
+      const std::uint32_t e = wc.entry_of(static_cast<std::uint32_t>(i));
+      if (e != WallContacts::kNone) f += wc.force_on_wall[e];
+    }
   }
   return f;
 }
@@ -313,7 +308,7 @@ void World::compute_pair_forces() {
       // An open pair's slot is kept zeroed, so only a pair that just opened needs writing.
       if (c.touching[k]) {
         c.touching[k] = 0;
-        c.state[k] = {}; // contact lost: its history is deleted (physics/contact-laws.md M1)
+        c.state.clear(k); // contact lost: its history is deleted (physics/contact-laws.md M1)
         c.force_on_j[k] = {};
         c.torque_i[k] = {};
         c.torque_j[k] = {};
@@ -337,7 +332,7 @@ void World::compute_pair_forces() {
     worst = std::max(worst, overlap / kin.r_eff);
     const contact::ContactModel& model = this->model(p.material[i], p.material[j]);
     const contact::ContactForce f = contact::evaluate_and_commit(model, c.state[k], kin);
-    if (overlap <= 0.0 && !contact::still_bonded(c.state[k])) { // pulled beyond the range
+    if (overlap <= 0.0 && !contact::still_bonded(model, c.state[k])) { // pulled beyond its range
       open_pair();
       continue;
     }
@@ -361,27 +356,26 @@ void World::compute_wall_forces() {
   auto& p = particles;
   const std::size_t n = p.size();
   const double dt = settings_.dt;
-  const bool reach = update_wall_reach();
+  update_wall_entries();
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
     WallContacts& wc = wall_contacts_[w];
     const Vec3 v_wall = wall.velocity();
     double worst = 0.0;
-    // Only the particles within the wall's reach can touch it (all of them without the lists).
-    const std::uint32_t* within = reach ? wall_reach_[w].data() : nullptr;
-    const std::size_t count = reach ? wall_reach_[w].size() : n;
+    // Only the particles with an entry can touch the wall.
+    const std::size_t count = wc.size();
 #pragma omp parallel for schedule(static) reduction(max : worst) if (count >= kParallelMin)
-    for (std::size_t m = 0; m < count; ++m) {
-      const std::size_t i = within ? within[m] : m;
+    for (std::size_t e = 0; e < count; ++e) {
+      const std::size_t i = wc.particle[e];
       if (!wall.active) { // a wall taken away lets go of everything, bonds included
-        if (wc.touching[i]) wc.open(i);
+        if (wc.touching[e]) wc.open(e);
         continue;
       }
       const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
-      const bool held = !g.touching && wc.touching[i] && cohesive_ &&
+      const bool held = !g.touching && wc.touching[e] && cohesive_ &&
                         this->model(p.material[i], wall.material).acts_beyond_contact();
       if (!g.touching && !held) {
-        if (wc.touching[i]) wc.open(i);
+        if (wc.touching[e]) wc.open(e);
         continue;
       }
       // The particle is body i, the wall body j (R = infinity, m = infinity).
@@ -390,16 +384,16 @@ void World::compute_wall_forces() {
       const Vec3& arm_i = s.arm_i;
       worst = std::max(worst, g.overlap / kin.r_eff);
       const contact::ContactModel& model = this->model(p.material[i], wall.material);
-      const contact::ContactForce f = contact::evaluate_and_commit(model, wc.state[i], kin);
-      if (held && !contact::still_bonded(wc.state[i])) {
-        wc.open(i);
+      const contact::ContactForce f = contact::evaluate_and_commit(model, wc.state[e], kin);
+      if (held && !contact::still_bonded(model, wc.state[e])) {
+        wc.open(e);
         continue;
       }
-      wc.touching[i] = 1;
+      wc.touching[e] = 1;
       const Vec3 f_wall = f.normal * g.normal + f.tangential;
-      wc.force_on_wall[i] = f_wall;
-      wc.normal_force[i] = f.normal;
-      wc.stiffness[i] = f.stiffness;
+      wc.force_on_wall[e] = f_wall;
+      wc.normal_force[e] = f.normal;
+      wc.stiffness[e] = f.stiffness;
       p.force[i] -= f_wall;
       p.torque[i] += cross(arm_i, -f_wall) + contact::rolling_torque(model.rolling_friction,
                                                                      f.normal, p.radius[i],
@@ -409,53 +403,65 @@ void World::compute_wall_forces() {
   }
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const WallContacts& wc = wall_contacts_[w];
-    // A particle out of reach adds exact zeros: the sums over the reach lists have the same bits.
-    const auto force = [&](std::size_t i) { return wc.force_on_wall[i]; };
+    // A particle without an entry adds exact zeros: the sums over the entries have the bits of
+    // sums over all particles.
+    const auto force = [&](std::size_t e) { return wc.force_on_wall[e]; };
     // Normal force and stiffness in one pass (component-wise: the same sums as two passes).
-    const auto normal = [&](std::size_t i) {
-      return Vec3{wc.normal_force[i], wc.stiffness[i], 0.0};
+    const auto normal = [&](std::size_t e) {
+      return Vec3{wc.normal_force[e], wc.stiffness[e], 0.0};
     };
-    walls[w].force = reach ? deterministic_sum_over<Vec3>(wall_reach_[w], n, force)
-                           : deterministic_sum<Vec3>(n, force);
-    const Vec3 sums = reach ? deterministic_sum_over<Vec3>(wall_reach_[w], n, normal)
-                            : deterministic_sum<Vec3>(n, normal);
+    walls[w].force = deterministic_sum_over<Vec3>(wc.particle, n, force);
+    const Vec3 sums = deterministic_sum_over<Vec3>(wc.particle, n, normal);
     walls[w].normal_force_sum = sums.x;
     walls[w].stiffness_sum = sums.y;
     std::size_t touching = 0;
-    if (reach)
-      for (const std::uint32_t i : wall_reach_[w]) touching += wc.touching[i];
-    else
-      for (std::size_t i = 0; i < n; ++i) touching += wc.touching[i];
+    for (const std::uint8_t t : wc.touching) touching += t;
     walls[w].contacts = touching;
   }
 }
 
-bool World::update_wall_reach() {
-  // A cohesive contact may hold beyond any fixed reach: every particle is checked.
-  if (cohesive_ || reference_only_) return false;
+void World::update_wall_entries() {
+  const std::size_t n = particles.size();
+  // A cohesive contact may hold beyond any fixed reach: every particle has an entry.
+  if (cohesive_ || reference_only_) {
+    std::vector<std::uint32_t> every;
+    for (auto& wc : wall_contacts_) {
+      if (wc.all && wc.size() == n) continue;
+      if (every.size() != n) {
+        every.resize(n);
+        std::iota(every.begin(), every.end(), 0u);
+      }
+      wc.rebuild(every, true);
+    }
+    wall_reach_valid_ = false;
+    return;
+  }
   const double skin = settings_.skin;
-  bool current = wall_reach_valid_ && wall_reach_.size() == walls.size();
+  bool current = wall_reach_valid_ && wall_at_reach_.size() == walls.size();
   for (std::size_t w = 0; current && w < walls.size(); ++w) {
     const Wall& now = walls[w];
     const Wall& then = wall_at_reach_[w];
     // Anything but a translation of up to half the skin makes new lists.
-    current = now.shape == then.shape && now.active == then.active && now.inward == then.inward &&
-              now.disc_radius == then.disc_radius && now.radius == then.radius &&
-              now.top == then.top && norm2(now.point - then.point) <= 0.25 * skin * skin;
+    current = !wall_contacts_[w].all && now.shape == then.shape && now.active == then.active &&
+              now.inward == then.inward && now.disc_radius == then.disc_radius &&
+              now.radius == then.radius && now.top == then.top &&
+              norm2(now.point - then.point) <= 0.25 * skin * skin;
   }
-  if (current) return true;
+  if (current) return;
   // Lists from the positions of the last neighbour-list build: since then no particle has moved
   // more than half the skin, and no wall more than half the skin since these lists: a reach of
   // one skin misses no contact.
-  const auto& x = x_at_build_.size() == particles.size() ? x_at_build_ : particles.x;
-  wall_reach_.assign(walls.size(), {});
+  const auto& x = x_at_build_.size() == n ? x_at_build_ : particles.x;
   wall_at_reach_ = walls;
-  for (std::size_t w = 0; w < walls.size(); ++w)
-    for (std::size_t i = 0; i < particles.size(); ++i)
+  std::vector<std::uint32_t> within;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    within.clear();
+    for (std::size_t i = 0; i < n; ++i)
       if (within_reach(walls[w], x[i], particles.radius[i], skin))
-        wall_reach_[w].push_back(static_cast<std::uint32_t>(i));
+        within.push_back(static_cast<std::uint32_t>(i));
+    wall_contacts_[w].rebuild(within, false);
+  }
   wall_reach_valid_ = true;
-  return true;
 }
 
 void World::gather_forces() {

@@ -12,29 +12,13 @@
 #include "engine/particle_store.hpp"
 #include "engine/rigid_bodies.hpp"
 #include "engine/wall.hpp"
+#include "engine/wall_contacts.hpp"
 #include "powder/clump.hpp"
 
 namespace tamp::engine {
 
 // Below this many items a loop runs serially: forking threads costs more than it saves.
 inline constexpr std::size_t kParallelMin = 512;
-
-struct WallContacts {
-  std::vector<contact::LawState> state; // per particle
-  std::vector<std::uint8_t> touching;   // per particle
-  std::vector<Vec3> force_on_wall;      // per particle, of the last evaluation
-  std::vector<double> normal_force;     // per particle, of the last evaluation
-  std::vector<double> stiffness;        // per particle, dF_n/d(delta) of the last evaluation
-
-  // Particle i has left the wall: its history is deleted and it contributes nothing.
-  void open(std::size_t i) noexcept {
-    touching[i] = 0;
-    state[i] = {};
-    force_on_wall[i] = {};
-    normal_force[i] = 0.0;
-    stiffness[i] = 0.0;
-  }
-};
 
 struct EngineSettings {
   double dt = 0.0;   // [s]
@@ -147,10 +131,10 @@ private:
   std::vector<double> thread_seconds_, thread_work_; // measured since the last split
   int shared_threads_ = 0;
   void compute_wall_forces();
-  // The particles that may touch each wall before the next neighbour-list build (within one skin
-  // of it at that build); false when every particle must be checked (cohesive laws).
-  bool update_wall_reach();
-  std::vector<std::vector<std::uint32_t>> wall_reach_;
+  // Each wall's entries (WallContacts): the particles that may touch it before the next
+  // neighbour-list build (within one skin of it at that build), or every particle where a
+  // contact may hold beyond any fixed reach (cohesive laws) and on the reference paths.
+  void update_wall_entries();
   std::vector<Wall> wall_at_reach_; // the walls when the lists were made
   bool wall_reach_valid_ = false;
   bool reference_only_ = false;
@@ -160,6 +144,7 @@ private:
   std::size_t n_materials_;
   std::vector<contact::ContactModel> models_;
   std::vector<int> model_of_pair_; // n_materials^2, symmetric
+  std::size_t state_words_;        // doubles per history slot: the largest State of the laws
   ContactStore contacts_;
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec3> x_at_build_;

@@ -16,24 +16,13 @@
 namespace tamp::engine {
 
 namespace {
-// The spring of a contact in a bed whose pairs all have one Hertz-Mindlin law: its state holds
-// the Hertz-Mindlin alternative (a fresh state is the first alternative, which is that one). The
-// variant's check is skipped on purpose: its tag lies in the next cache line, and reading it cost
-// 13 % of the die benchmark.
-inline contact::HertzMindlin::State& spring_of(contact::LawState& s) noexcept {
-  static_assert(std::is_same_v<std::variant_alternative_t<0, contact::LawState>,
-                               contact::HertzMindlin::State>);
-  assert(s.index() == 0);
-  if (s.index() != 0) __builtin_unreachable();
-  return *std::get_if<0>(&s);
-}
-
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
 // output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
 // was pulled beyond its range (it gets no force).
 template <std::size_t I>
 void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
                   ContactStore& c, const ParticleStore& p, double dt, std::uint8_t* opened) {
+  using State = typename std::variant_alternative_t<I, contact::Law>::Law::State;
   for (std::size_t q = 0; q < b.size; ++q) {
     const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
     contact::Kinematics kin;
@@ -45,7 +34,8 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     kin.m_eff = b.m_eff[q];
     kin.dt = dt;
     const contact::ContactForce f = contact::detail::commit_alternative<I>(model, c.state[k], kin);
-    opened[q] = kin.overlap <= 0.0 && !contact::still_bonded(c.state[k]);
+    opened[q] =
+        kin.overlap <= 0.0 && !contact::still_bonded(contact::load_state<State>(c.state[k]));
     const Vec3 fj = f.normal * kin.normal + f.tangential;
     b.fx[q] = fj.x, b.fy[q] = fj.y, b.fz[q] = fj.z;
     b.fn[q] = f.normal;
@@ -220,7 +210,7 @@ void World::compute_pair_forces_batched() {
           n += now ? 1 : 0;
           if (!now & (c.touching[k] != 0)) {
             c.touching[k] = 0;
-            c.state[k] = {};
+            c.state.clear(k);
             c.force_on_j[k] = {};
             c.torque_i[k] = {};
             c.torque_j[k] = {};
@@ -238,9 +228,9 @@ void World::compute_pair_forces_batched() {
         batch.vjx[q] = p.v[j].x, batch.vjy[q] = p.v[j].y, batch.vjz[q] = p.v[j].z;
         batch.wix[q] = p.omega[i].x, batch.wiy[q] = p.omega[i].y, batch.wiz[q] = p.omega[i].z;
         batch.wjx[q] = p.omega[j].x, batch.wjy[q] = p.omega[j].y, batch.wjz[q] = p.omega[j].z;
-        if (hm_kernel) {
-          const Vec3 xi = spring_of(c.state[k]).xi;
-          batch.xix[q] = xi.x, batch.xiy[q] = xi.y, batch.xiz[q] = xi.z;
+        if (hm_kernel) { // the Hertz-Mindlin State is its spring
+          const double* xi = c.state[k];
+          batch.xix[q] = xi[0], batch.xiy[q] = xi[1], batch.xiz[q] = xi[2];
         }
       }
       batch.size = n;
@@ -257,7 +247,7 @@ void World::compute_pair_forces_batched() {
         worst = std::max(worst, batch.overlap_ratio[q]);
         if (opened[q]) { // a cohesive contact pulled beyond its range: open, no force
           c.touching[k] = 0;
-          c.state[k] = {};
+          c.state.clear(k);
           c.force_on_j[k] = {};
           c.torque_i[k] = {};
           c.torque_j[k] = {};
@@ -268,7 +258,10 @@ void World::compute_pair_forces_batched() {
         const Vec3 fj{batch.fx[q], batch.fy[q], batch.fz[q]};
         const Vec3 ti{batch.tix[q], batch.tiy[q], batch.tiz[q]};
         const Vec3 tj{batch.tjx[q], batch.tjy[q], batch.tjz[q]};
-        if (hm_kernel) spring_of(c.state[k]).xi = {batch.ox[q], batch.oy[q], batch.oz[q]};
+        if (hm_kernel) {
+          double* xi = c.state[k];
+          xi[0] = batch.ox[q], xi[1] = batch.oy[q], xi[2] = batch.oz[q];
+        }
         c.touching[k] = 1;
         c.force_on_j[k] = fj;
         c.normal_force[k] = batch.fn[q];

@@ -46,6 +46,7 @@ void World::save(BinaryWriter& out) const {
   out.put_vector(b.force), out.put_vector(b.torque), out.put_vector(b.first);
   out.put_vector(b.offset), out.put_vector(b.slot);
 
+  out.put<std::uint64_t>(state_words_);
   out.put<std::uint64_t>(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
@@ -59,13 +60,14 @@ void World::save(BinaryWriter& out) const {
     out.put(wall.stiffness_sum);
     out.put<std::uint64_t>(wall.contacts);
     const WallContacts& wc = wall_contacts_[w];
-    out.put_vector(wc.state), out.put_vector(wc.touching);
+    out.put_vector(wc.particle), out.put(wc.all);
+    out.put_vector(wc.state.raw()), out.put_vector(wc.touching);
     out.put_vector(wc.force_on_wall), out.put_vector(wc.normal_force);
     out.put_vector(wc.stiffness);
   }
 
   const auto& c = contacts_;
-  out.put_vector(c.pairs), out.put_vector(c.state), out.put_vector(c.touching);
+  out.put_vector(c.pairs), out.put_vector(c.state.raw()), out.put_vector(c.touching);
   out.put_vector(c.force_on_j), out.put_vector(c.torque_i), out.put_vector(c.torque_j);
   out.put_vector(c.normal_force), out.put_vector(c.offset), out.put_vector(c.pair_of);
 
@@ -93,6 +95,12 @@ void World::load(BinaryReader& in) {
   in.get_vector(b.offset), in.get_vector(b.slot);
   find_attached();
 
+  // The slots' width follows from the case's laws; a checkpoint of other laws is refused.
+  const auto words = in.get<std::uint64_t>();
+  if (words != state_words_)
+    throw RunError(fmt::format("the checkpoint's contact histories have {} words, the case's laws "
+                               "{}: it was written for other laws",
+                               words, state_words_));
   const auto n_walls = in.get<std::uint64_t>();
   if (n_walls != walls.size())
     throw RunError(fmt::format("the checkpoint has {} walls, the case {}", n_walls, walls.size()));
@@ -111,13 +119,14 @@ void World::load(BinaryReader& in) {
     in.get(wall.stiffness_sum);
     wall.contacts = in.get<std::uint64_t>();
     WallContacts& wc = wall_contacts_[w];
-    in.get_vector(wc.state), in.get_vector(wc.touching);
+    in.get_vector(wc.particle), in.get(wc.all);
+    in.get_vector(wc.state.raw()), in.get_vector(wc.touching);
     in.get_vector(wc.force_on_wall), in.get_vector(wc.normal_force);
     in.get_vector(wc.stiffness);
   }
 
   auto& c = contacts_;
-  in.get_vector(c.pairs), in.get_vector(c.state), in.get_vector(c.touching);
+  in.get_vector(c.pairs), in.get_vector(c.state.raw()), in.get_vector(c.touching);
   in.get_vector(c.force_on_j), in.get_vector(c.torque_i), in.get_vector(c.torque_j);
   in.get_vector(c.normal_force), in.get_vector(c.offset), in.get_vector(c.pair_of);
 

@@ -27,7 +27,7 @@ void write_contact_network_vtp(const std::string& path, const engine::World& wor
     auto it = names_of.find(model);
     if (it == names_of.end()) it = names_of.emplace(model, contact::state_names(model->law)).first;
     const auto& names = it->second;
-    const auto values = contact::state_values(c.state[q]);
+    const auto values = contact::state_values(model->law, c.state[q]);
     for (std::size_t v = 0; v < names.size() && v < values.size(); ++v) {
       auto& column = history[names[v]];
       column.resize(n, 0.0);

@@ -22,13 +22,8 @@ LabResult run_contact_lab(const io::Model& model, std::ostream& csv) {
   const double r_eff = t.wall ? r : 0.5 * r; // R* = R_i R_j/(R_i + R_j); a wall: R_i
   const double m_eff = t.wall ? m : 0.5 * m;
 
-  // The state of a law that is not the one in use is never read: a value-initialised LawState
-  // means "fresh contact" to every law.
-  contact::LawState state = std::visit(
-      [](const auto& p) -> contact::LawState {
-        return typename std::decay_t<decltype(p)>::Law::State{};
-      },
-      law.law);
+  contact::StateSlot state{}; // a fresh contact of every law
+
   const auto names = contact::state_names(law.law);
   csv << "time_s,overlap_m,overlap_rate_m_per_s,normal_force_N,tangential_force_N,stiffness_N_per_"
          "m";
@@ -42,7 +37,7 @@ LabResult run_contact_lab(const io::Model& model, std::ostream& csv) {
   auto step = [&](double delta, double rate) {
     contact::ContactForce f{};
     // A cohesive contact (JKR) that has formed acts at negative overlaps until it breaks.
-    const bool held = law.acts_beyond_contact() && contact::still_bonded(state);
+    const bool held = law.acts_beyond_contact() && contact::still_bonded(law, state.data());
     if (delta > 0.0 || held) {
       contact::Kinematics k;
       k.overlap = delta;
@@ -52,15 +47,9 @@ LabResult run_contact_lab(const io::Model& model, std::ostream& csv) {
       k.r_eff = r_eff;
       k.m_eff = m_eff;
       k.dt = t.dt;
-      const auto [force, next] = contact::evaluate(law, state, k);
-      f = force;
-      state = next;
+      f = contact::evaluate_and_commit(law, state.data(), k);
     } else {
-      state = std::visit(
-          [](const auto& p) -> contact::LawState {
-            return typename std::decay_t<decltype(p)>::Law::State{};
-          },
-          law.law); // the contact opened: its history is deleted
+      state = {}; // the contact opened: its history is deleted
     }
     // Work done on the contact (trapezoid in overlap): the energy the contact absorbed.
     res.dissipated += 0.5 * (f.normal + last_fn) * (delta - overlap);
@@ -68,7 +57,8 @@ LabResult run_contact_lab(const io::Model& model, std::ostream& csv) {
     overlap = delta;
     csv << fmt::format("{:.9g},{:.12g},{:.9g},{:.12g},{:.12g},{:.9g}", time, delta, rate, f.normal,
                        norm(f.tangential), f.stiffness);
-    for (const double v : contact::state_values(state)) csv << fmt::format(",{:.12g}", v);
+    for (const double v : contact::state_values(law.law, state.data()))
+      csv << fmt::format(",{:.12g}", v);
     csv << "\n";
     res.max_force = std::max(res.max_force, f.normal);
     res.min_force = std::min(res.min_force, f.normal);

@@ -128,8 +128,8 @@ TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
   std::size_t touching = 0;
   const auto& p = world.particles;
   const auto& hm = std::get<contact::HertzMindlin::Params>(world.model(0, 1).law);
+  for (std::size_t e = 0; e < wc.size(); ++e) sum += wc.force_on_wall[e].z;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    sum += wc.force_on_wall[i].z;
     const double overlap = p.radius[i] - (punch.point.z - p.x[i].z);
     if (overlap > 0) {
       ++touching;

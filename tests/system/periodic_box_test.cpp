@@ -42,10 +42,11 @@ TEST(PeriodicBox, PressLoadsBothPunchesAlikeAcrossThePeriodicSides) {
   }
   // The punches' contacts close the sum: each pushes its particle over the radius between the
   // contact and the centre.
-  for (const std::size_t wall : {r.die.upper, r.die.lower})
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (w.wall_contacts(wall).touching[i])
-        szz += w.wall_contacts(wall).normal_force[i] * p.radius[i];
+  for (const std::size_t wall : {r.die.upper, r.die.lower}) {
+    const auto& wc = w.wall_contacts(wall);
+    for (std::size_t e = 0; e < wc.size(); ++e)
+      if (wc.touching[e]) szz += wc.normal_force[e] * p.radius[wc.particle[e]];
+  }
   const analysis::Measurements m = analysis::measure(w, r.die, analysis::solid_volume(p));
   szz /= area * m.bed_height;
   std::printf("periodic box at %.4g Pa: lower/upper %.5f, %zu contacts across the sides, "

@@ -1,5 +1,7 @@
 // Contact history survives neighbour-list rebuilds; the per-particle contact lists are complete.
+#include <cstring>
 #include <gtest/gtest.h>
+#include <variant>
 
 #include "contact/effective.hpp"
 #include "engine/contact_store.hpp"
@@ -11,7 +13,8 @@ TEST(ContactStore, RebuildCarriesHistoryOfSurvivingPairs) {
   engine::ContactStore store;
   store.rebuild({{0, 1}, {0, 3}, {1, 2}, {2, 3}}, 4);
   for (std::size_t k = 0; k < store.size(); ++k) {
-    store.state[k] = contact::HertzMindlin::State{{static_cast<double>(k + 1), 0.0, 0.0}};
+    contact::store_state(store.state[k],
+                         contact::HertzMindlin::State{{static_cast<double>(k + 1), 0.0, 0.0}});
     store.touching[k] = 1;
   }
   // (0,3) disappears, (1,3) and (0,2) are new.
@@ -73,4 +76,52 @@ TEST(ContactStore, NoHistoryIsLostAcrossRebuildsInARun) {
     EXPECT_EQ(seen, 5u);
   }
   EXPECT_GT(w.rebuilds(), 5); // the list was rebuilt while the contacts stayed closed
+}
+
+namespace {
+template <std::size_t I = 0> void expect_fresh_states_are_zero_words() {
+  if constexpr (I < std::variant_size_v<contact::Law>) {
+    using State = typename std::variant_alternative_t<I, contact::Law>::Law::State;
+    const State fresh{};
+    const contact::StateSlot zero{};
+    EXPECT_EQ(std::memcmp(&fresh, zero.data(), sizeof(State)), 0) << "law " << I;
+    expect_fresh_states_are_zero_words<I + 1>();
+  }
+}
+} // namespace
+
+TEST(LawStateArray, AFreshStateOfEveryLawIsAllZeroWords) {
+  // The engine's slots carry no law tag: a zeroed slot must be a fresh history of any law.
+  expect_fresh_states_are_zero_words();
+}
+
+TEST(LawStateArray, SlotsAreAsWideAsTheLargestStateOfTheLaws) {
+  contact::HertzMindlin::Params hm;
+  contact::Storakers::Params st;
+  engine::EngineSettings s;
+  s.dt = 1e-6;
+  const engine::World alone(s, 1, {contact::ContactModel{hm, 0.0}}, {0});
+  EXPECT_EQ(alone.contacts().state.words(), 3u); // the spring only
+  const engine::World mixed(s, 2, {contact::ContactModel{hm, 0.0}, contact::ContactModel{st, 0.0}},
+                            {0, 1, 1, 0});
+  EXPECT_EQ(mixed.contacts().state.words(), sizeof(contact::Storakers::State) / sizeof(double));
+}
+
+TEST(ContactStore, RenumberTurnsOnlyTheSpringOfAPairWhoseEndsSwap) {
+  engine::ContactStore store;
+  store.state.set_words(4); // a spring and one scalar (Luding's largest overlap)
+  store.rebuild({{0, 1}, {1, 2}}, 3);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double v = static_cast<double>(k + 1);
+    contact::store_state(store.state[k], contact::Luding::State{{v, 2 * v, 3 * v}, 10 * v});
+  }
+  // Particle 0 becomes 2 and 2 becomes 0: (0,1) -> (1,2) seen from the other end, (1,2) -> (0,1).
+  store.renumber({2, 1, 0});
+  ASSERT_EQ(store.size(), 2u);
+  const auto first = contact::load_state<contact::Luding::State>(store.state[0]);
+  const auto second = contact::load_state<contact::Luding::State>(store.state[1]);
+  EXPECT_EQ(first.xi, (Vec3{-2.0, -4.0, -6.0})); // was (1,2)
+  EXPECT_EQ(first.delta_max, 20.0);
+  EXPECT_EQ(second.xi, (Vec3{-1.0, -2.0, -3.0})); // was (0,1)
+  EXPECT_EQ(second.delta_max, 10.0);
 }

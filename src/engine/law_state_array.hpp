@@ -1,0 +1,68 @@
+#pragma once
+// The law histories of many contacts (particle pairs, or the particles at one wall), stored as
+// fixed-size slots of doubles, one after the other: the slot is as large as the largest State
+// among the laws in use (contact::state_words), so a Hertz-Mindlin bed moves 24 bytes per contact
+// instead of a 72-byte variant. The law of a slot comes from the materials of its contact, not
+// from a tag; all-zero words are a fresh history of every law.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "contact/contact_model.hpp"
+
+namespace tamp::engine {
+
+class LawStateArray {
+public:
+  LawStateArray() = default; // wide enough for any law
+
+  explicit LawStateArray(std::size_t words) : words_(words) {}
+
+  std::size_t words() const noexcept { return words_; }
+  // Re-sizes the slots to `words`, keeping each slot's first words (for the width of the laws in
+  // use, which every State of those laws fits).
+  void set_words(std::size_t words) {
+    if (words == words_) return;
+    std::vector<double> out(size() * words, 0.0);
+    const std::size_t keep = std::min(words, words_);
+    for (std::size_t k = 0; k < size(); ++k)
+      std::copy_n(data_.begin() + static_cast<std::ptrdiff_t>(k * words_), keep,
+                  out.begin() + static_cast<std::ptrdiff_t>(k * words));
+    data_.swap(out);
+    words_ = words;
+  }
+
+  std::size_t size() const noexcept { return data_.size() / words_; }
+  double* operator[](std::size_t k) noexcept { return data_.data() + k * words_; }
+  const double* operator[](std::size_t k) const noexcept { return data_.data() + k * words_; }
+
+  // n fresh slots.
+  void assign(std::size_t n) { data_.assign(n * words_, 0.0); }
+  void push_fresh() { data_.resize(data_.size() + words_, 0.0); }
+  // Contact k's history is deleted: a fresh slot.
+  void clear(std::size_t k) noexcept {
+    std::fill_n(data_.begin() + static_cast<std::ptrdiff_t>(k * words_), words_, 0.0);
+  }
+  // Slot k takes slot `from` of `other` (of the same width).
+  void copy_from(std::size_t k, const LawStateArray& other, std::size_t from) noexcept {
+    std::copy_n(other[from], words_, (*this)[k]);
+  }
+  // Slot k takes the old slot order[k]; the others are dropped.
+  void permute(const std::vector<std::uint32_t>& order) {
+    LawStateArray out(words_);
+    out.assign(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out.copy_from(k, *this, order[k]);
+    data_.swap(out.data_);
+  }
+
+  // The raw words, for checkpoints.
+  const std::vector<double>& raw() const noexcept { return data_; }
+  std::vector<double>& raw() noexcept { return data_; }
+
+private:
+  std::size_t words_ = contact::kMaxStateWords;
+  std::vector<double> data_;
+};
+
+} // namespace tamp::engine
