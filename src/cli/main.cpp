@@ -239,10 +239,11 @@ int main(int argc, char** argv) {
           static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
       fmt::print(
           "RESULT code=tamp N={} threads={} steps={} seconds={:.6g} psps={:.6g} Fpunch_N={:.8g} "
-          "contacts={} zpunch={:.8g} ns_per_contact_step={:.6g} peak_bytes={}\n",
+          "contacts={} zpunch={:.8g} ns_per_contact_step={:.6g} peak_bytes={} pairs={} "
+          "rebuilds={}\n",
           r.particles, bench_opts.threads, bench_opts.timed_steps, r.seconds,
           r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z, r.ns_per_contact_step,
-          r.peak_bytes);
+          r.peak_bytes, r.candidate_pairs, r.rebuilds);
       return 0;
     }
   } catch (const tamp::process::Stopped& e) {

@@ -161,6 +161,7 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   down.velocity = -vars.at("vp");
   world.walls[ip].set_motion(down, world.time());
   const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t rebuilds_before = world.rebuilds();
   double contact_steps = 0.0;
   for (long s = 0; s < o.timed_steps; ++s) {
     world.step();
@@ -177,6 +178,8 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
       static_cast<double>(r.particles) * static_cast<double>(o.timed_steps) / secs;
   r.punch_force = world.walls[ip].force.z;
   r.contacts = world.touching_pairs();
+  r.candidate_pairs = world.contacts().size();
+  r.rebuilds = world.rebuilds() - rebuilds_before;
   r.punch_z = world.walls[ip].point.z;
   r.ns_per_contact_step = 1e9 * secs / contact_steps;
   r.peak_bytes = peak_resident_bytes();

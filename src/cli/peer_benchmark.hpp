@@ -2,6 +2,7 @@
 // `tamp bench`: the reference benchmark of shared/peers (monodisperse Hertz-Mindlin die compaction
 // from a settled packing), set up exactly as the LIGGGHTS and LAMMPS decks there, so the three
 // codes can be timed side by side on one machine.
+#include <cstdint>
 #include <string>
 
 namespace tamp::cli {
@@ -19,8 +20,10 @@ struct BenchResult {
   std::size_t particles = 0;
   double seconds = 0.0;
   double particle_steps_per_second = 0.0;
-  double punch_force = 0.0; // z-force of the particles on the punch [N]
-  std::size_t contacts = 0; // particle-particle contacts at the last step
+  double punch_force = 0.0;        // z-force of the particles on the punch [N]
+  std::size_t contacts = 0;        // particle-particle contacts at the last step
+  std::size_t candidate_pairs = 0; // in the neighbour list at the last step
+  std::int64_t rebuilds = 0;       // neighbour-list builds in the timed steps
   double punch_z = 0.0;
   double ns_per_contact_step = 0.0; // timed seconds per (particle pair + wall) contact and step
   std::size_t peak_bytes = 0;       // peak resident memory of the process
