@@ -130,16 +130,19 @@ template <std::size_t I>
 // The number of words of the law's State.
 inline std::size_t state_words(const Law& law) noexcept {
   return std::visit(
-      [](const auto& p) { return sizeof(typename std::decay_t<decltype(p)>::Law::State) / 8; },
+      [](const auto& p) {
+        return sizeof(typename std::decay_t<decltype(p)>::Law::State) / sizeof(double);
+      },
       law);
 }
 
 // False once a cohesive contact of model m has broken.
 inline bool still_bonded(const ContactModel& m, const double* slot) noexcept {
-  if (std::holds_alternative<Jkr::Params>(m.law)) return still_bonded(load_state<Jkr::State>(slot));
-  if (std::holds_alternative<Storakers::Params>(m.law))
-    return still_bonded(load_state<Storakers::State>(slot));
-  return true;
+  return std::visit(
+      [&](const auto& p) {
+        return still_bonded(load_state<typename std::decay_t<decltype(p)>::Law::State>(slot));
+      },
+      m.law);
 }
 
 // The history as seen from the other body (i and j swapped): the tangential spring is the

@@ -51,12 +51,6 @@ struct HertzMindlin {
   }
 };
 
-// The history as seen from the other body (i and j swapped): the spring is the displacement of j
-// relative to i, so it changes sign.
-inline HertzMindlin::State swapped(const HertzMindlin::State& s) noexcept {
-  return {-s.xi};
-}
-
 inline constexpr double kSqrt5Over6 = 0.91287092917527685576;
 
 // Pure: no allocation, no hidden state. Requires k.overlap > 0.

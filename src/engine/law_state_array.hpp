@@ -5,6 +5,7 @@
 // instead of a 72-byte variant. The law of a slot comes from the materials of its contact, not
 // from a tag; all-zero words are a fresh history of every law.
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -20,16 +21,9 @@ public:
   explicit LawStateArray(std::size_t words) : words_(words) {}
 
   std::size_t words() const noexcept { return words_; }
-  // Re-sizes the slots to `words`, keeping each slot's first words (for the width of the laws in
-  // use, which every State of those laws fits).
-  void set_words(std::size_t words) {
-    if (words == words_) return;
-    std::vector<double> out(size() * words, 0.0);
-    const std::size_t keep = std::min(words, words_);
-    for (std::size_t k = 0; k < size(); ++k)
-      std::copy_n(data_.begin() + static_cast<std::ptrdiff_t>(k * words_), keep,
-                  out.begin() + static_cast<std::ptrdiff_t>(k * words));
-    data_.swap(out);
+  // Sets the slots' width to the laws' (before any slot exists).
+  void set_words(std::size_t words) noexcept {
+    assert(data_.empty());
     words_ = words;
   }
 
@@ -39,7 +33,6 @@ public:
 
   // n fresh slots.
   void assign(std::size_t n) { data_.assign(n * words_, 0.0); }
-  void push_fresh() { data_.resize(data_.size() + words_, 0.0); }
   // Contact k's history is deleted: a fresh slot.
   void clear(std::size_t k) noexcept {
     std::fill_n(data_.begin() + static_cast<std::ptrdiff_t>(k * words_), words_, 0.0);

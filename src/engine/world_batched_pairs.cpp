@@ -3,7 +3,6 @@
 // batched kinematics and the law's own function, and added to the particles as each thread goes.
 // The results are the scalar path's (world.cpp), bit for bit.
 #include <algorithm>
-#include <cassert>
 #include <omp.h>
 #include <type_traits>
 #include <variant>
