@@ -11,6 +11,7 @@ option(TAMP_BUILD_TESTS "Build the test suite" ON)
 option(TAMP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(TAMP_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 option(TAMP_LAMMPS_PLUGIN "Build pair_style tamp for LAMMPS (needs scripts/lammps_sdk.sh)" OFF)
+option(TAMP_UNITY_LIB "Compile the library's sources in batches (faster builds; CI's sanitizer build)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -49,6 +50,12 @@ target_include_directories(tamp_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(tamp_lib SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})
 target_link_libraries(tamp_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt PkgConfig::TOMLPP)
 target_compile_options(tamp_lib PRIVATE ${TAMP_WARNINGS})
+# A unity build parses the shared headers once per batch instead of once per source: the sanitizer
+# build's library compiles in 2/3 of the time. Not the default: the Release build keeps one
+# translation unit per source so that its inlining (and so its speed) stays what was measured.
+if(TAMP_UNITY_LIB)
+  set_target_properties(tamp_lib PROPERTIES UNITY_BUILD ON)
+endif()
 
 add_executable(tamp src/cli/main.cpp)
 target_link_libraries(tamp PRIVATE tamp_lib)
