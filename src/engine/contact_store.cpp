@@ -3,24 +3,31 @@
 #include <algorithm>
 #include <numeric>
 
+#include "engine/buffer_growth.hpp"
+
 namespace tamp::engine {
 
-void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles) {
-  LawStateArray new_state(state.words());
-  new_state.assign(new_pairs.size());
-  std::vector<std::uint8_t> new_touching(new_pairs.size(), 0);
+void ContactStore::rebuild(std::size_t n_particles) {
+  if (spare_state_.words() != state.words()) spare_state_ = LawStateArray(state.words());
+  const std::size_t np = next_pairs.size();
+  spare_state_.assign(np);
+  reserve_with_headroom(spare_touching_, np);
+  spare_touching_.assign(np, 0);
   // Both lists are sorted: one merge pass carries the history over.
   std::size_t a = 0;
-  for (std::size_t b = 0; b < new_pairs.size(); ++b) {
-    while (a < pairs.size() && pairs[a] < new_pairs[b]) ++a;
-    if (a < pairs.size() && pairs[a] == new_pairs[b]) {
-      new_state.copy_from(b, state, a);
-      new_touching[b] = touching[a];
+  for (std::size_t b = 0; b < next_pairs.size(); ++b) {
+    while (a < pairs.size() && pairs[a] < next_pairs[b]) ++a;
+    if (a < pairs.size() && pairs[a] == next_pairs[b]) {
+      spare_state_.copy_from(b, state, a);
+      spare_touching_[b] = touching[a];
     }
   }
-  pairs = std::move(new_pairs);
-  state = std::move(new_state);
-  touching = std::move(new_touching);
+  pairs.swap(next_pairs);
+  state.swap(spare_state_);
+  touching.swap(spare_touching_);
+  for (auto* v : {&force_on_j, &torque_i, &torque_j}) reserve_with_headroom(*v, np);
+  reserve_with_headroom(normal_force, np);
+  reserve_with_headroom(pair_of, 2 * np);
   force_on_j.assign(pairs.size(), Vec3{});
   torque_i.assign(pairs.size(), Vec3{});
   torque_j.assign(pairs.size(), Vec3{});
@@ -33,10 +40,10 @@ void ContactStore::rebuild(std::vector<PairIndex> new_pairs, std::size_t n_parti
   }
   for (std::size_t k = 0; k < n_particles; ++k) offset[k + 1] += offset[k];
   pair_of.resize(offset[n_particles]);
-  std::vector<std::uint32_t> cursor(offset.begin(), offset.end() - 1);
+  cursor_.assign(offset.begin(), offset.end() - 1);
   for (std::uint32_t k = 0; k < pairs.size(); ++k) {
-    pair_of[cursor[pairs[k].i]++] = k << 1;
-    pair_of[cursor[pairs[k].j]++] = (k << 1) | 1u;
+    pair_of[cursor_[pairs[k].i]++] = k << 1;
+    pair_of[cursor_[pairs[k].j]++] = (k << 1) | 1u;
   }
 }
 

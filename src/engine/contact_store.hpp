@@ -47,12 +47,28 @@ struct ContactStore {
     return {force, torque};
   }
 
-  // Replaces the candidate list, carrying over the history of pairs present in both lists.
-  void rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles);
+  // The next candidate list, filled by the neighbour search (sorted, canonical); rebuild() makes
+  // it the current one and keeps the old one's buffer for the list after.
+  std::vector<PairIndex> next_pairs;
+
+  // Makes next_pairs the candidate list, carrying over the history of pairs present in both lists.
+  // The old list's arrays become the buffers of the next build: a build allocates nothing once the
+  // lists have reached their size, so the heap does not fill with freed lists of every size.
+  void rebuild(std::size_t n_particles);
+  // The same from a given list.
+  void rebuild(std::vector<PairIndex> new_pairs, std::size_t n_particles) {
+    next_pairs = std::move(new_pairs);
+    rebuild(n_particles);
+  }
   // Particles were re-numbered (new_of[old] = new): keeps every pair and its history, in canonical
   // order again. A pair whose ends swap has its history seen from the other body; a pair with a
   // removed end (kRemoved) is dropped.
   void renumber(const std::vector<std::uint32_t>& new_of);
+
+private:
+  LawStateArray spare_state_; // the buffer of the next build's histories
+  std::vector<std::uint8_t> spare_touching_;
+  std::vector<std::uint32_t> cursor_; // per particle, while the CSR lists are filled
 };
 
 } // namespace tamp::engine

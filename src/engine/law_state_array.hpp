@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "contact/contact_model.hpp"
+#include "engine/buffer_growth.hpp"
 
 namespace tamp::engine {
 
@@ -32,7 +33,10 @@ public:
   const double* operator[](std::size_t k) const noexcept { return data_.data() + k * words_; }
 
   // n fresh slots.
-  void assign(std::size_t n) { data_.assign(n * words_, 0.0); }
+  void assign(std::size_t n) {
+    reserve_with_headroom(data_, n * words_);
+    data_.assign(n * words_, 0.0);
+  }
   // Contact k's history is deleted: a fresh slot.
   void clear(std::size_t k) noexcept {
     std::fill_n(data_.begin() + static_cast<std::ptrdiff_t>(k * words_), words_, 0.0);
@@ -47,6 +51,11 @@ public:
     out.assign(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) out.copy_from(k, *this, order[k]);
     data_.swap(out.data_);
+  }
+
+  void swap(LawStateArray& other) noexcept {
+    std::swap(words_, other.words_);
+    data_.swap(other.data_);
   }
 
   // The raw words, for checkpoints.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <omp.h>
 
+#include "engine/buffer_growth.hpp"
+
 namespace tamp::engine {
 
 namespace {
@@ -28,8 +30,17 @@ std::vector<PairIndex> find_pairs_brute_force(const std::vector<Vec3>& x,
 
 std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::vector<double>& r,
                                         double skin, const PeriodicXY& periodic) {
+  CellSearch search;
+  std::vector<PairIndex> out;
+  search.find(x, r, skin, periodic, out);
+  return out;
+}
+
+void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, double skin,
+                      const PeriodicXY& periodic, std::vector<PairIndex>& out) {
+  out.clear();
   const std::size_t n = x.size();
-  if (n < 2) return {};
+  if (n < 2) return;
   Vec3 lo = x[0], hi = x[0];
   double r_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -62,21 +73,22 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
   const double ex = wrap ? periodic.lx / static_cast<double>(nx) : cell;
   const double ey = wrap ? periodic.ly / static_cast<double>(ny) : cell;
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
-  std::vector<long> cx(n), cy(n), cz(n);
-  std::vector<std::uint32_t> cell_start(ncell + 1, 0), members(n);
+  cx_.resize(n), cy_.resize(n), cz_.resize(n), members_.resize(n);
+  cell_start_.assign(ncell + 1, 0);
+  auto flat = [&](std::size_t i) {
+    return static_cast<std::size_t>((static_cast<long>(cz_[i]) * ny + cy_[i]) * nx + cx_[i]);
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    cx[i] = std::clamp(static_cast<long>((x[i].x - lo.x) / ex), 0L, nx - 1);
-    cy[i] = std::clamp(static_cast<long>((x[i].y - lo.y) / ey), 0L, ny - 1);
-    cz[i] = std::min(nz - 1, static_cast<long>((x[i].z - lo.z) / cell));
-    ++cell_start[static_cast<std::size_t>((cz[i] * ny + cy[i]) * nx + cx[i]) + 1];
+    cx_[i] =
+        static_cast<std::int32_t>(std::clamp(static_cast<long>((x[i].x - lo.x) / ex), 0L, nx - 1));
+    cy_[i] =
+        static_cast<std::int32_t>(std::clamp(static_cast<long>((x[i].y - lo.y) / ey), 0L, ny - 1));
+    cz_[i] = static_cast<std::int32_t>(std::min(nz - 1, static_cast<long>((x[i].z - lo.z) / cell)));
+    ++cell_start_[flat(i) + 1];
   }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      members[fill[static_cast<std::size_t>((cz[i] * ny + cy[i]) * nx + cx[i])]++] =
-          static_cast<std::uint32_t>(i);
-  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) members_[fill_[flat(i)]++] = static_cast<std::uint32_t>(i);
   // The neighbouring cell index along an axis of `count` cells, or -1 off a closed axis; with
   // fewer than three cells a periodic axis meets the same cell twice (the pairs are deduplicated).
   auto neighbour = [wrap](long c, long step, long count, bool periodic_axis) {
@@ -88,26 +100,29 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
   // Each thread takes one contiguous range of i (schedule(static)), so concatenating the
   // per-thread lists in thread order keeps the (i, j) order.
   const int nthreads = omp_get_max_threads();
-  std::vector<std::vector<PairIndex>> local(static_cast<std::size_t>(nthreads));
+  local_.resize(static_cast<std::size_t>(nthreads));
 #pragma omp parallel num_threads(nthreads)
   {
-    auto& mine = local[static_cast<std::size_t>(omp_get_thread_num())];
+    auto& mine = local_[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+    // This thread's share of the room of the list: a list that grows a little does not move.
+    mine.reserve(out.capacity() / static_cast<std::size_t>(nthreads));
     std::vector<std::uint32_t> js;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       js.clear();
       for (long dz = -1; dz <= 1; ++dz) {
-        const long z = neighbour(cz[i], dz, nz, false);
+        const long z = neighbour(cz_[i], dz, nz, false);
         if (z < 0) continue;
         for (long dy = -1; dy <= 1; ++dy) {
-          const long y = neighbour(cy[i], dy, ny, true);
+          const long y = neighbour(cy_[i], dy, ny, true);
           if (y < 0) continue;
           for (long dx = -1; dx <= 1; ++dx) {
-            const long xx = neighbour(cx[i], dx, nx, true);
+            const long xx = neighbour(cx_[i], dx, nx, true);
             if (xx < 0) continue;
             const auto c = static_cast<std::size_t>((z * ny + y) * nx + xx);
-            for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
-              const std::uint32_t j = members[k];
+            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+              const std::uint32_t j = members_[k];
               if (j > i && near(x[i], x[j], r[i] + r[j] + skin, periodic)) js.push_back(j);
             }
           }
@@ -119,11 +134,9 @@ std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::v
     }
   }
   std::size_t total = 0;
-  for (const auto& l : local) total += l.size();
-  std::vector<PairIndex> out;
-  out.reserve(total);
-  for (const auto& l : local) out.insert(out.end(), l.begin(), l.end());
-  return out;
+  for (const auto& l : local_) total += l.size();
+  reserve_with_headroom(out, total);
+  for (const auto& l : local_) out.insert(out.end(), l.begin(), l.end());
 }
 
 } // namespace tamp::engine

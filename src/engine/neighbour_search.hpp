@@ -41,7 +41,20 @@ struct PeriodicXY {
 
 // Linked cells of edge >= 2 r_max + skin over the particles' bounding box (in x and y the box,
 // when periodic: positions must be wrapped into it). The result is sorted by (i, j), whatever the
-// thread count.
+// thread count. The search keeps its cells and per-thread lists from one call to the next, and
+// writes into the caller's vector: once they have reached their size, a search allocates nothing.
+class CellSearch {
+public:
+  void find(const std::vector<Vec3>& x, const std::vector<double>& r, double skin,
+            const PeriodicXY& periodic, std::vector<PairIndex>& out);
+
+private:
+  std::vector<std::int32_t> cx_, cy_, cz_; // each particle's cell
+  std::vector<std::uint32_t> cell_start_, members_, fill_;
+  std::vector<std::vector<PairIndex>> local_; // per thread
+};
+
+// One search, with buffers of its own.
 std::vector<PairIndex> find_pairs_cells(const std::vector<Vec3>& x, const std::vector<double>& r,
                                         double skin, const PeriodicXY& periodic = {});
 

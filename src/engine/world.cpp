@@ -175,12 +175,13 @@ void World::rebuild_neighbours() {
   if (settings_.periodic.on())
     for (auto& x : particles.x) x = settings_.periodic.wrapped(x);
   if (rebuilds_ % kReorderEvery == 0) reorder_particles();
-  auto pairs = find_pairs_cells(particles.x, particles.radius, settings_.skin, settings_.periodic);
+  auto& pairs = contacts_.next_pairs;
+  search_.find(particles.x, particles.radius, settings_.skin, settings_.periodic, pairs);
   if (bodies_.size() > 0) // the members of a clump never touch each other
     std::erase_if(pairs, [&](const PairIndex& q) {
       return particles.body[q.i] >= 0 && particles.body[q.i] == particles.body[q.j];
     });
-  contacts_.rebuild(std::move(pairs), n);
+  contacts_.rebuild(n);
   find_uniform_pair_model();
   shared_threads_ = 0;
   x_at_build_ = particles.x;
@@ -283,7 +284,8 @@ std::vector<std::int64_t> World::remove_particles(const std::vector<std::size_t>
     if (!drop[i]) order.push_back(i);
   apply_order(order);
   // The per-particle contact lists must be rebuilt, and the forces of the remaining ones too.
-  contacts_.rebuild(contacts_.pairs, particles.size());
+  contacts_.next_pairs = contacts_.pairs;
+  contacts_.rebuild(particles.size());
   shared_threads_ = 0;
   wall_reach_valid_ = false;
   rebuild_pending_ = true;

@@ -146,6 +146,7 @@ private:
   std::vector<int> model_of_pair_; // n_materials^2, symmetric
   std::size_t state_words_;        // doubles per history slot: the largest State of the laws
   ContactStore contacts_;
+  CellSearch search_; // its cells and lists are kept for the next build
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec3> x_at_build_;
   std::vector<std::size_t> attached_slots_; // slots of the attached particles (none: no cost)

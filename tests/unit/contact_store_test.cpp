@@ -9,6 +9,24 @@
 
 using namespace tamp;
 
+// A build reuses the arrays of the list before last: a new pair must start fresh even where
+// those arrays held another pair's history.
+TEST(ContactStore, ANewPairStartsFreshInTheReusedBuffers) {
+  engine::ContactStore store;
+  store.rebuild({{0, 1}, {1, 2}}, 3);
+  for (std::size_t k = 0; k < store.size(); ++k) {
+    contact::store_state(store.state[k], contact::HertzMindlin::State{{7.0, 7.0, 7.0}});
+    store.touching[k] = 1;
+  }
+  store.rebuild({{0, 2}}, 3);         // both pairs gone: their histories are in the spare buffer
+  store.rebuild({{0, 1}, {0, 2}}, 3); // (0,1) returns as a new pair
+  ASSERT_EQ(store.size(), 2u);
+  for (std::size_t k = 0; k < store.size(); ++k) {
+    EXPECT_EQ(contact::tangential_spring_of(store.state[k]).x, 0.0);
+    EXPECT_EQ(store.touching[k], 0);
+  }
+}
+
 TEST(ContactStore, RebuildCarriesHistoryOfSurvivingPairs) {
   engine::ContactStore store;
   store.rebuild({{0, 1}, {0, 3}, {1, 2}, {2, 3}}, 4);

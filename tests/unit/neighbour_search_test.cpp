@@ -1,5 +1,7 @@
 // The linked-cell search finds exactly the pairs of the brute-force oracle.
+#include <array>
 #include <gtest/gtest.h>
+#include <tuple>
 
 #include "core/rng.hpp"
 #include "engine/neighbour_search.hpp"
@@ -35,6 +37,21 @@ TEST(NeighbourSearch, CellsEqualBruteForceOnPolydisperseSets) {
       ASSERT_FALSE(brute.empty());
       EXPECT_EQ(cells, brute) << "size ratio " << ratio << ", seed " << seed;
     }
+  }
+}
+
+// The engine keeps one search for the whole run: its cells and lists from a larger, or denser,
+// earlier bed must not leak into the next search.
+TEST(NeighbourSearch, ASearchReusedOnOtherBedsFindsEachBedsOwnPairs) {
+  engine::CellSearch search;
+  std::vector<engine::PairIndex> out;
+  const std::array<std::tuple<std::size_t, double, double>, 4> beds{
+      {{1500, 3.0, 4e-3}, {300, 1.0, 2e-3}, {2000, 7.0, 3e-3}, {40, 2.0, 1e-3}}};
+  std::uint64_t seed = 11;
+  for (const auto& [n, ratio, box] : beds) {
+    const Cloud c = random_cloud(n, ratio, seed++, box);
+    search.find(c.x, c.r, 2e-5, {}, out);
+    EXPECT_EQ(out, engine::find_pairs_brute_force(c.x, c.r, 2e-5)) << n << " particles";
   }
 }
 
