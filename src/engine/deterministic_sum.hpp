@@ -41,8 +41,16 @@ T deterministic_sum_over(const std::vector<std::uint32_t>& indices, std::size_t 
     for (std::size_t k = 0; k < indices.size(); ++k) s += term(k);
     return T{} + s;
   }
+  // Each block's run of entries summed in a register, as deterministic_sum does: adding into
+  // partial[block] in memory instead chains every add through a store and a load, which made
+  // these sums a tenth of a cohesive bed's step (every particle has an entry there).
   std::vector<T> partial(blocks, T{});
-  for (std::size_t k = 0; k < indices.size(); ++k) partial[indices[k] / kSumBlock] += term(k);
+  for (std::size_t k = 0; k < indices.size();) {
+    const std::size_t block = indices[k] / kSumBlock;
+    T s{};
+    for (; k < indices.size() && indices[k] / kSumBlock == block; ++k) s += term(k);
+    partial[block] = s;
+  }
   T total{};
   for (const T& p : partial) total += p;
   return total;
