@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <new>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -36,8 +37,8 @@ using StateSlot = std::array<double, kMaxStateWords>;
 template <class Law> constexpr bool fits_state_slot() {
   using State = typename Law::State;
   return std::is_trivially_copyable_v<State> && std::is_standard_layout_v<State> &&
-         sizeof(State) % sizeof(double) == 0 && sizeof(State) <= sizeof(StateSlot) &&
-         offsetof(State, xi) == 0;
+         alignof(State) <= alignof(double) && sizeof(State) % sizeof(double) == 0 &&
+         sizeof(State) <= sizeof(StateSlot) && offsetof(State, xi) == 0;
 }
 static_assert(fits_state_slot<HertzMindlin>() && fits_state_slot<Luding>() &&
                   fits_state_slot<Eepa>() && fits_state_slot<Jkr>() &&
@@ -97,8 +98,12 @@ template <std::size_t I>
   using P = std::variant_alternative_t<I, Law>;
   using State = typename P::Law::State;
   const P& p = *std::get_if<I>(&m.law);
-  const auto [f, next] = evaluate(p, load_state<State>(slot), k);
-  store_state(slot, next);
+  // The history is read and written in its slot, as the State it holds (a run of doubles, as
+  // fits_state_slot checks): copying it out and back with memcpy made the 64-byte Storakers
+  // history round-trip through the stack at every contact-step, 22 % of a bonded bed's run.
+  State& s = *std::launder(reinterpret_cast<State*>(slot));
+  const auto [f, next] = evaluate(p, s, k);
+  s = next;
   return f;
 }
 } // namespace detail
