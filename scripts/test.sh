@@ -5,15 +5,28 @@
 # case-file parser, then the LAMMPS plugin's tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
-scripts/check_format.sh
-scripts/build.sh release
-ctest --preset release-threaded
-ctest --preset release-whole-runs
-scripts/build.sh asan
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
-scripts/fuzz.sh 20
+# Each phase's wall time, printed as it ends and summed up at the end (CI must stay under 20 min).
+timings=()
+phase() {
+  local name=$1 start=$SECONDS
+  shift
+  "$@"
+  timings+=("$(printf '%5d s  %s' $((SECONDS - start)) "$name")")
+  echo "== $name: $((SECONDS - start)) s"
+}
+phase "setup" scripts/setup.sh
+phase "format" scripts/check_format.sh
+phase "release build" scripts/build.sh release
+phase "release tests" ctest --preset release-threaded
+phase "release whole runs" ctest --preset release-whole-runs
+phase "asan build" scripts/build.sh asan
+phase "asan tests" env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --preset asan
+phase "fuzz" scripts/fuzz.sh 20
 # pair_style tamp in Debian's LAMMPS (docs/lammps.md): the plugin against tamp's own curves.
-scripts/lammps_sdk.sh
-scripts/build.sh lammps
-ctest --preset lammps
+phase "lammps sdk" scripts/lammps_sdk.sh
+phase "lammps build" scripts/build.sh lammps
+phase "lammps tests" ctest --preset lammps
+echo "== phases:"
+printf '%s\n' "${timings[@]}"
+echo "== total: $SECONDS s"

@@ -25,13 +25,12 @@ void ContactStore::rebuild(std::size_t n_particles) {
   pairs.swap(next_pairs);
   state.swap(spare_state_);
   touching.swap(spare_touching_);
-  for (auto* v : {&force_on_j, &torque_i, &torque_j}) reserve_with_headroom(*v, np);
+  reserve_with_headroom(force_on_j, np);
   reserve_with_headroom(normal_force, np);
   reserve_with_headroom(pair_of, 2 * np);
   force_on_j.assign(pairs.size(), Vec3{});
-  torque_i.assign(pairs.size(), Vec3{});
-  torque_j.assign(pairs.size(), Vec3{});
   normal_force.assign(pairs.size(), 0.0);
+  forget_torques();
 
   offset.assign(n_particles + 1, 0);
   for (const auto& p : pairs) {
@@ -45,6 +44,36 @@ void ContactStore::rebuild(std::size_t n_particles) {
     pair_of[cursor_[pairs[k].i]++] = k << 1;
     pair_of[cursor_[pairs[k].j]++] = (k << 1) | 1u;
   }
+}
+
+void ContactStore::keep_every_torque() {
+  if (torque_rows_ == TorqueRows::every && torque_row.size() == pairs.size()) return;
+  const std::size_t np = pairs.size();
+  reserve_with_headroom(torque_row, np);
+  torque_row.resize(np);
+  std::iota(torque_row.begin(), torque_row.end(), 0u);
+  for (auto* v : {&torque_i, &torque_j}) {
+    reserve_with_headroom(*v, np);
+    v->assign(np, Vec3{});
+  }
+  torque_rows_ = TorqueRows::every;
+}
+
+void ContactStore::keep_torques_of(const std::vector<std::uint8_t>& needs) {
+  const std::size_t np = pairs.size();
+  reserve_with_headroom(torque_row, np);
+  torque_row.resize(np);
+  std::uint32_t rows = 0;
+  for (std::size_t k = 0; k < np; ++k)
+    torque_row[k] = (needs[pairs[k].i] | needs[pairs[k].j]) ? rows++ : kNoRow;
+  // The rows are few (the pairs at the threads' borders): the arrays shrink to them once the
+  // scalar path's full rows are no longer needed.
+  for (auto* v : {&torque_i, &torque_j}) {
+    if (v->capacity() > 2 * static_cast<std::size_t>(rows) + 1024) std::vector<Vec3>().swap(*v);
+    reserve_with_headroom(*v, rows);
+    v->assign(rows, Vec3{});
+  }
+  torque_rows_ = TorqueRows::listed;
 }
 
 void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
@@ -79,6 +108,7 @@ void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
   state.permute(sorted_source);
   touching.swap(sorted_touching);
   // The per-step results and the CSR lists are rebuilt by the rebuild() that follows.
+  forget_torques();
 }
 
 } // namespace tamp::engine

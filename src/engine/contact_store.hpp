@@ -16,10 +16,31 @@ struct ContactStore {
   std::vector<PairIndex> pairs;
   LawStateArray state; // the World sets its width to its laws'
   std::vector<std::uint8_t> touching;
+  static constexpr std::uint32_t kNoRow = 0xffffffffu; // torque_row: the pair's torques not kept
+
   // Results of the last force evaluation.
   std::vector<Vec3> force_on_j; // the force on i is its negative
-  std::vector<Vec3> torque_i, torque_j;
   std::vector<double> normal_force;
+  // The pairs' torques on their two ends, kept only where a sum reads them (sums_of): for every
+  // pair on the scalar path, and on the batched path only for the pairs with an end shared between
+  // threads (the others' torques go straight to their particles). Pair k's torques are row
+  // torque_row[k] of torque_i and torque_j, or kNoRow. 48 bytes a pair were most of what a dense
+  // bed held per contact and was never read.
+  std::vector<std::uint32_t> torque_row;
+  std::vector<Vec3> torque_i, torque_j;
+  // Rows for every pair (row k = pair k), zeroed: what the scalar path needs. Does nothing when
+  // the rows are already so.
+  void keep_every_torque();
+  // Rows, zeroed, only for the pairs with an end for which `needs[p]` is non-zero.
+  void keep_torques_of(const std::vector<std::uint8_t>& needs);
+  enum class TorqueRows { none, every, listed };
+  TorqueRows torque_rows() const noexcept { return torque_rows_; }
+  // Pair k has come apart: its results are zero.
+  void clear_results(std::size_t k) noexcept {
+    force_on_j[k] = {};
+    normal_force[k] = 0.0;
+    if (const std::uint32_t r = torque_row[k]; r != kNoRow) torque_i[r] = torque_j[r] = {};
+  }
   // CSR: the pairs of particle p are entries offset[p] .. offset[p+1] of pair_of, in increasing
   // pair order; an entry is (pair index << 1) | (1 if p is the pair's j), so the force sum needs
   // no look-up of the pair itself.
@@ -31,17 +52,18 @@ struct ContactStore {
     Vec3 force, torque;
   };
   // Particle p's force and torque from its pairs' stored results: `force` (its gravity), then
-  // every pair in pair order, as the bits of every path require.
+  // every pair in pair order, as the bits of every path require. Every pair of p must have its
+  // torques kept.
   Sums sums_of(std::uint32_t p, Vec3 force) const noexcept {
     Vec3 torque{};
     for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-      const std::uint32_t entry = pair_of[e], k = entry >> 1;
+      const std::uint32_t entry = pair_of[e], k = entry >> 1, r = torque_row[k];
       if (entry & 1u) {
         force += force_on_j[k];
-        torque += torque_j[k];
+        torque += torque_j[r];
       } else {
         force -= force_on_j[k];
-        torque += torque_i[k];
+        torque += torque_i[r];
       }
     }
     return {force, torque};
@@ -64,9 +86,13 @@ struct ContactStore {
   // order again. A pair whose ends swap has its history seen from the other body; a pair with a
   // removed end (kRemoved) is dropped.
   void renumber(const std::vector<std::uint32_t>& new_of);
+  // The torques' rows are to be chosen again (keep_every_torque or keep_torques_of) before the
+  // next force evaluation, as after rebuild().
+  void forget_torques() noexcept { torque_rows_ = TorqueRows::none; }
 
 private:
-  LawStateArray spare_state_; // the buffer of the next build's histories
+  TorqueRows torque_rows_ = TorqueRows::none; // none: to be chosen before the next evaluation
+  LawStateArray spare_state_;                 // the buffer of the next build's histories
   std::vector<std::uint8_t> spare_touching_;
   std::vector<std::uint32_t> cursor_; // per particle, while the CSR lists are filled
 };

@@ -299,7 +299,8 @@ void World::compute_pair_forces() {
   const std::size_t np = c.size();
   const double dt = settings_.dt;
   std::size_t touching = 0;
-  double worst = 0.0; // largest overlap / R*, for instability detection
+  double worst = 0.0;    // largest overlap / R*, for instability detection
+  c.keep_every_torque(); // gather_forces sums every particle from the stored results: row k = k
 #pragma omp parallel for schedule(static) reduction(+ : touching) reduction(max : worst) if (np >= kParallelMin)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
@@ -311,10 +312,7 @@ void World::compute_pair_forces() {
       if (c.touching[k]) {
         c.touching[k] = 0;
         c.state.clear(k); // contact lost: its history is deleted (physics/contact-laws.md M1)
-        c.force_on_j[k] = {};
-        c.torque_i[k] = {};
-        c.torque_j[k] = {};
-        c.normal_force[k] = 0.0;
+        c.clear_results(k);
       }
     };
     // Apart: open, unless a cohesive contact (JKR) still holds the surfaces within its range.

@@ -147,6 +147,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
       shared_list_.push_back(static_cast<std::uint32_t>(i));
     }
   }
+  contacts_.keep_torques_of(shared_); // the rows of the pairs summed after the loop
   shared_threads_ = threads;
 }
 
@@ -172,7 +173,8 @@ void World::compute_pair_forces_batched() {
     const auto t_count = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
-    if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles)
+    if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
+        c.torque_rows() != ContactStore::TorqueRows::listed)
       mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
       // (the barrier at the end of `single`: every thread sees the marks)
 #pragma omp for schedule(static)
@@ -210,10 +212,7 @@ void World::compute_pair_forces_batched() {
           if (!now & (c.touching[k] != 0)) {
             c.touching[k] = 0;
             c.state.clear(k);
-            c.force_on_j[k] = {};
-            c.torque_i[k] = {};
-            c.torque_j[k] = {};
-            c.normal_force[k] = 0.0;
+            c.clear_results(k);
           }
         }
         return n;
@@ -247,10 +246,7 @@ void World::compute_pair_forces_batched() {
         if (opened[q]) { // a cohesive contact pulled beyond its range: open, no force
           c.touching[k] = 0;
           c.state.clear(k);
-          c.force_on_j[k] = {};
-          c.torque_i[k] = {};
-          c.torque_j[k] = {};
-          c.normal_force[k] = 0.0;
+          c.clear_results(k);
           ++broken;
           continue;
         }
@@ -265,8 +261,9 @@ void World::compute_pair_forces_batched() {
         c.force_on_j[k] = fj;
         c.normal_force[k] = batch.fn[q];
         if (shared_[i] | shared_[j]) { // summed below (a private end's torque is not read)
-          c.torque_i[k] = ti;
-          c.torque_j[k] = tj;
+          const std::uint32_t r = c.torque_row[k];
+          c.torque_i[r] = ti;
+          c.torque_j[r] = tj;
         }
         if (!shared_[i]) {
           p.force[i] -= fj;

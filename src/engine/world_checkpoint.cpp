@@ -68,7 +68,10 @@ void World::save(BinaryWriter& out) const {
 
   const auto& c = contacts_;
   out.put_vector(c.pairs), out.put_vector(c.state.raw()), out.put_vector(c.touching);
-  out.put_vector(c.force_on_j), out.put_vector(c.torque_i), out.put_vector(c.torque_j);
+  // The pairs' torques are not needed to resume (every one is written again before a sum reads
+  // it, and their rows are chosen afresh): empty lists, where older checkpoints have full ones.
+  const std::vector<Vec3> no_torques;
+  out.put_vector(c.force_on_j), out.put_vector(no_torques), out.put_vector(no_torques);
   out.put_vector(c.normal_force), out.put_vector(c.offset), out.put_vector(c.pair_of);
 
   out.put_vector(x_at_build_);
@@ -127,7 +130,9 @@ void World::load(BinaryReader& in) {
 
   auto& c = contacts_;
   in.get_vector(c.pairs), in.get_vector(c.state.raw()), in.get_vector(c.touching);
-  in.get_vector(c.force_on_j), in.get_vector(c.torque_i), in.get_vector(c.torque_j);
+  std::vector<Vec3> old_torques; // read past (see save)
+  in.get_vector(c.force_on_j), in.get_vector(old_torques), in.get_vector(old_torques);
+  c.forget_torques();
   in.get_vector(c.normal_force), in.get_vector(c.offset), in.get_vector(c.pair_of);
 
   in.get_vector(x_at_build_);
