@@ -96,8 +96,10 @@ inline double root_n(double x, double n) noexcept {
 }
 } // namespace eepa_detail
 
+template <class Spring = SpringNow>
 inline std::pair<ContactForce, Eepa::State> evaluate(const Eepa::Params& p, const Eepa::State& s,
-                                                     const Kinematics& k) noexcept {
+                                                     const Kinematics& k,
+                                                     const Spring& spring = {}) noexcept {
   using eepa_detail::pow_n;
   using eepa_detail::root_n;
   const double d = k.overlap, n = p.n;
@@ -145,8 +147,7 @@ inline std::pair<ContactForce, Eepa::State> evaluate(const Eepa::Params& p, cons
   const double ct = 2.0 * p.beta * std::sqrt(k.m_eff * kt);
   // Thakur 2014 eq. 13: the limit counts from the adhesive line, so it is zero when adhesive.
   const double limit = adhesive ? 0.0 : p.friction * std::abs(f_hys + next.k_adh * pow_n(d, p.chi));
-  const auto t =
-      tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, kt, ct, limit, p.coulomb_limit);
+  const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, kt, ct, limit, p.coulomb_limit);
   next.xi = t.xi;
   return {ContactForce{fn, t.force, k_tan}, next};
 }

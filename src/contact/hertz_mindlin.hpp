@@ -54,9 +54,10 @@ struct HertzMindlin {
 inline constexpr double kSqrt5Over6 = 0.91287092917527685576;
 
 // Pure: no allocation, no hidden state. Requires k.overlap > 0.
-inline std::pair<ContactForce, HertzMindlin::State> evaluate(const HertzMindlin::Params& p,
-                                                             const HertzMindlin::State& s,
-                                                             const Kinematics& k) noexcept {
+template <class Spring = SpringNow>
+inline std::pair<ContactForce, HertzMindlin::State>
+evaluate(const HertzMindlin::Params& p, const HertzMindlin::State& s, const Kinematics& k,
+         const Spring& spring = {}) noexcept {
   const double a = std::sqrt(k.r_eff * k.overlap); // contact radius
   const double sn = 2.0 * p.e_eff * a;
   const double st = 8.0 * p.g_eff * a;
@@ -66,8 +67,8 @@ inline std::pair<ContactForce, HertzMindlin::State> evaluate(const HertzMindlin:
   if (p.clip_tensile) fn = std::max(fn, 0.0);
 
   const double ct = 2.0 * kSqrt5Over6 * p.beta * std::sqrt(st * k.m_eff);
-  const auto t = tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct,
-                                   p.friction * std::max(fn, 0.0), p.coulomb_limit);
+  const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct,
+                        p.friction * std::max(fn, 0.0), p.coulomb_limit);
   return {ContactForce{fn, t.force, sn}, HertzMindlin::State{t.xi}};
 }
 

@@ -93,8 +93,10 @@ struct Jkr {
   }
 };
 
+template <class Spring = SpringNow>
 inline std::pair<ContactForce, Jkr::State> evaluate(const Jkr::Params& p, const Jkr::State& s,
-                                                    const Kinematics& k) noexcept {
+                                                    const Kinematics& k,
+                                                    const Spring& spring = {}) noexcept {
   Jkr::State next = s;
   const double d = k.overlap;
   if (d > 0.0) next.bonded = 1.0;
@@ -113,8 +115,7 @@ inline std::pair<ContactForce, Jkr::State> evaluate(const Jkr::Params& p, const 
   const double limit = p.friction_limit == JkrFrictionLimit::edem
                            ? p.friction * repulsive
                            : p.friction * std::abs(elastic + 2.0 * pull_off);
-  const auto t =
-      tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct, limit, p.coulomb_limit);
+  const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct, limit, p.coulomb_limit);
   next.xi = t.xi;
   return {ContactForce{fn, t.force, sn}, next};
 }

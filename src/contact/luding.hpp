@@ -57,8 +57,10 @@ struct Luding {
   }
 };
 
-inline std::pair<ContactForce, Luding::State>
-evaluate(const Luding::Params& p, const Luding::State& s, const Kinematics& k) noexcept {
+template <class Spring = SpringNow>
+inline std::pair<ContactForce, Luding::State> evaluate(const Luding::Params& p,
+                                                       const Luding::State& s, const Kinematics& k,
+                                                       const Spring& spring = {}) noexcept {
   const double d = k.overlap;
   Luding::State next;
   next.delta_max = std::max(s.delta_max, d);
@@ -84,8 +86,7 @@ evaluate(const Luding::Params& p, const Luding::State& s, const Kinematics& k) n
   const double kt = p.kt_ratio * p.k1;
   const double ct = 2.0 * p.beta * std::sqrt(k.m_eff * kt);
   const double limit = p.friction * std::max(f_hys + p.kc * d, 0.0); // Luding: mu (f + kc delta)
-  const auto t =
-      tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, kt, ct, limit, p.coulomb_limit);
+  const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, kt, ct, limit, p.coulomb_limit);
   next.xi = t.xi;
   return {ContactForce{fn, t.force, k_branch}, next};
 }

@@ -141,9 +141,10 @@ struct SoEquilibrium {
 };
 
 // Requires k.overlap > 0 (a So contact ends where the surfaces part: k -> 0 at h -> 0).
-inline std::pair<ContactForce, SoEquilibrium::State> evaluate(const SoEquilibrium::Params& p,
-                                                              const SoEquilibrium::State& s,
-                                                              const Kinematics& k) noexcept {
+template <class Spring = SpringNow>
+inline std::pair<ContactForce, SoEquilibrium::State>
+evaluate(const SoEquilibrium::Params& p, const SoEquilibrium::State& s, const Kinematics& k,
+         const Spring& spring = {}) noexcept {
   const double h = k.overlap, r = k.r_eff;
   SoEquilibrium::State next;
   const double sqrt_rh = std::sqrt(r * h);
@@ -168,8 +169,7 @@ inline std::pair<ContactForce, SoEquilibrium::State> evaluate(const SoEquilibriu
   const double limit = p.tension_friction == SoTensionFriction::literal
                            ? p.friction * std::abs(fn)
                            : p.friction * std::max(fn, 0.0);
-  const auto t =
-      tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct, limit, p.coulomb_limit);
+  const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct, limit, p.coulomb_limit);
   next.xi = t.xi;
   return {ContactForce{fn, t.force, tangent}, next};
 }

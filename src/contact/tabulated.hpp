@@ -105,8 +105,10 @@ struct Tabulated {
 };
 
 // Requires k.overlap > 0.
+template <class Spring = SpringNow>
 inline std::pair<ContactForce, Tabulated::State>
-evaluate(const Tabulated::Params& p, const Tabulated::State& s, const Kinematics& k) noexcept {
+evaluate(const Tabulated::Params& p, const Tabulated::State& s, const Kinematics& k,
+         const Spring& spring = {}) noexcept {
   const double scale = k.r_eff / p.table->table_radius; // geometric similarity
   const double h = k.overlap;
   Tabulated::State next = s;
@@ -129,8 +131,8 @@ evaluate(const Tabulated::Params& p, const Tabulated::State& s, const Kinematics
       fn = 0.0, stiffness = 0.0; // open: the residual overlap h_max - h_u*
     }
   }
-  const auto t = tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, p.kt, 0.0, p.friction * fn,
-                                   p.coulomb_limit);
+  const auto t =
+      spring(s.xi, k.normal, k.v_tangential, k.dt, p.kt, 0.0, p.friction * fn, p.coulomb_limit);
   next.xi = t.xi;
   return {ContactForce{fn, t.force, stiffness}, next};
 }

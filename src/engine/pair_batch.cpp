@@ -49,6 +49,55 @@ struct Kinematics {
   return k;
 }
 
+// The tangential spring of one contact (contact/tangential/spring.hpp, line by line): rotated into
+// the tangent plane keeping its length, incremented, limited; a branch becomes a select.
+template <CoulombLimit Mode>
+[[gnu::always_inline]] inline void
+spring_lane(double sx, double sy, double sz, double nx, double ny, double nz, double vtx,
+            double vty, double vtz, double dt, double kt, double ct, double f_limit, double& xx,
+            double& xy, double& xz, double& tx, double& ty, double& tz) noexcept {
+  const double len2 = sx * sx + sy * sy + sz * sz;
+  const double along = nx * sx + ny * sy + nz * sz;
+  const double px = sx - nx * along, py = sy - ny * along, pz = sz - nz * along;
+  const double plen2 = px * px + py * py + pz * pz;
+  const double stretch = std::sqrt(len2 / plen2);
+  const bool keep = len2 == 0.0, flat = plen2 == 0.0;
+  const double rx = keep ? sx : (flat ? 0.0 : px * stretch);
+  const double ry = keep ? sy : (flat ? 0.0 : py * stretch);
+  const double rz = keep ? sz : (flat ? 0.0 : pz * stretch);
+  xx = rx + vtx * dt, xy = ry + vty * dt, xz = rz + vtz * dt;
+  const double limit2 = f_limit * f_limit;
+  if constexpr (Mode == CoulombLimit::total) {
+    tx = -kt * xx - vtx * ct;
+    ty = -kt * xy - vty * ct;
+    tz = -kt * xz - vtz * ct;
+    const double flen2 = tx * tx + ty * ty + tz * tz;
+    const bool slide = flen2 > limit2;
+    const double scale = f_limit / std::sqrt(flen2);
+    const double cx = tx * scale, cy = ty * scale, cz = tz * scale;
+    const double back = -(1.0 / kt);
+    xx = slide ? back * (cx + vtx * ct) : xx;
+    xy = slide ? back * (cy + vty * ct) : xy;
+    xz = slide ? back * (cz + vtz * ct) : xz;
+    tx = slide ? cx : tx;
+    ty = slide ? cy : ty;
+    tz = slide ? cz : tz;
+  } else {
+    const double kx = -kt * xx, ky = -kt * xy, kz = -kt * xz;
+    const double slen2 = kx * kx + ky * ky + kz * kz;
+    const bool slide = slen2 > limit2;
+    const double scale = f_limit / std::sqrt(slen2);
+    const double cx = kx * scale, cy = ky * scale, cz = kz * scale;
+    const double back = -(1.0 / kt);
+    tx = slide ? cx : kx - vtx * ct;
+    ty = slide ? cy : ky - vty * ct;
+    tz = slide ? cz : kz - vtz * ct;
+    xx = slide ? back * cx : xx;
+    xy = slide ? back * cy : xy;
+    xz = slide ? back * cz : xz;
+  }
+}
+
 // One pass over the batch. Every line mirrors World::compute_pair_forces, HertzMindlin's
 // evaluate() and tangential_spring() (the same products and sums in the same order; a branch
 // becomes a select), so the bits are theirs.
@@ -76,51 +125,11 @@ template <CoulombLimit Mode, bool Clip>
     const double ct = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(st * m_eff);
     const double f_limit = friction * (fn < 0.0 ? 0.0 : fn);
 
-    // The tangential spring (contact/tangential/spring.hpp): rotated into the tangent plane
-    // keeping its length, incremented, limited.
-    const double sx = b.xix[q], sy = b.xiy[q], sz = b.xiz[q];
-    const double len2 = sx * sx + sy * sy + sz * sz;
-    const double along = nx * sx + ny * sy + nz * sz;
-    const double px = sx - nx * along, py = sy - ny * along, pz = sz - nz * along;
-    const double plen2 = px * px + py * py + pz * pz;
-    const double stretch = std::sqrt(len2 / plen2);
-    const bool keep = len2 == 0.0, flat = plen2 == 0.0;
-    const double rx = keep ? sx : (flat ? 0.0 : px * stretch);
-    const double ry = keep ? sy : (flat ? 0.0 : py * stretch);
-    const double rz = keep ? sz : (flat ? 0.0 : pz * stretch);
-    double xx = rx + vtx * dt, xy = ry + vty * dt, xz = rz + vtz * dt;
-    const double limit2 = f_limit * f_limit;
+    // The tangential spring (contact/tangential/spring.hpp).
     const double kt = st;
-    double tx, ty, tz;
-    if constexpr (Mode == CoulombLimit::total) {
-      tx = -kt * xx - vtx * ct;
-      ty = -kt * xy - vty * ct;
-      tz = -kt * xz - vtz * ct;
-      const double flen2 = tx * tx + ty * ty + tz * tz;
-      const bool slide = flen2 > limit2;
-      const double scale = f_limit / std::sqrt(flen2);
-      const double cx = tx * scale, cy = ty * scale, cz = tz * scale;
-      const double back = -(1.0 / kt);
-      xx = slide ? back * (cx + vtx * ct) : xx;
-      xy = slide ? back * (cy + vty * ct) : xy;
-      xz = slide ? back * (cz + vtz * ct) : xz;
-      tx = slide ? cx : tx;
-      ty = slide ? cy : ty;
-      tz = slide ? cz : tz;
-    } else {
-      const double kx = -kt * xx, ky = -kt * xy, kz = -kt * xz;
-      const double slen2 = kx * kx + ky * ky + kz * kz;
-      const bool slide = slen2 > limit2;
-      const double scale = f_limit / std::sqrt(slen2);
-      const double cx = kx * scale, cy = ky * scale, cz = kz * scale;
-      const double back = -(1.0 / kt);
-      tx = slide ? cx : kx - vtx * ct;
-      ty = slide ? cy : ky - vty * ct;
-      tz = slide ? cz : kz - vtz * ct;
-      xx = slide ? back * cx : xx;
-      xy = slide ? back * cy : xy;
-      xz = slide ? back * cz : xz;
-    }
+    double xx, xy, xz, tx, ty, tz;
+    spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, vtx, vty, vtz, dt, kt, ct, f_limit,
+                      xx, xy, xz, tx, ty, tz);
     b.ox[q] = xx;
     b.oy[q] = xy;
     b.oz[q] = xz;
@@ -160,6 +169,45 @@ void evaluate_hertz_mindlin_batch(const HertzMindlin::Params& params, double dt,
     batch_pass<CoulombLimit::total, true>(params, dt, batch);
   else
     batch_pass<CoulombLimit::total, false>(params, dt, batch);
+}
+
+namespace {
+template <CoulombLimit Mode>
+[[gnu::always_inline]] inline void finish_pass(double dt, PairBatch& b) noexcept {
+  const std::size_t count = b.size;
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const double nx = b.nx[q], ny = b.ny[q], nz = b.nz[q];
+    double xx, xy, xz, tx, ty, tz;
+    spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, b.vtx[q], b.vty[q], b.vtz[q], dt,
+                      b.kt[q], b.ct[q], b.limit[q], xx, xy, xz, tx, ty, tz);
+    b.ox[q] = xx, b.oy[q] = xy, b.oz[q] = xz;
+    // The force on j (f_n n + f_t, as Vec3's operators compute it) and the arms' moments of it;
+    // the engine adds the rolling torques.
+    const double fn = b.fn[q];
+    const double fjx = fn * nx + tx, fjy = fn * ny + ty, fjz = fn * nz + tz;
+    b.fx[q] = fjx, b.fy[q] = fjy, b.fz[q] = fjz;
+    const double gx = -fjx, gy = -fjy, gz = -fjz;
+    const double aix = b.aix[q], aiy = b.aiy[q], aiz = b.aiz[q];
+    const double ajx = b.ajx[q], ajy = b.ajy[q], ajz = b.ajz[q];
+    b.tix[q] = aiy * gz - aiz * gy;
+    b.tiy[q] = aiz * gx - aix * gz;
+    b.tiz[q] = aix * gy - aiy * gx;
+    b.tjx[q] = ajy * fjz - ajz * fjy;
+    b.tjy[q] = ajz * fjx - ajx * fjz;
+    b.tjz[q] = ajx * fjy - ajy * fjx;
+  }
+}
+} // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void finish_tangential_batch(double dt, contact::CoulombLimit mode, PairBatch& batch) noexcept {
+  if (mode == CoulombLimit::spring)
+    finish_pass<CoulombLimit::spring>(dt, batch);
+  else
+    finish_pass<CoulombLimit::total>(dt, batch);
 }
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)

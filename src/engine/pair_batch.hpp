@@ -2,8 +2,9 @@
 // Touching particle pairs gathered into a batch, as a structure of arrays, so that the compiler
 // evaluates several contacts per instruction (SSE2: 2, AVX2: 4, AVX-512: 8 doubles).
 //
-// Two kernels: Hertz-Mindlin in full (kinematics, law, spring, torques), and the kinematics alone
-// for every other law, which the engine then passes contact by contact to the law's own function.
+// Three kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
+// for every other law, which the engine then passes contact by contact to the law's own function
+// for its normal force; and the tangential springs, forces and torques of those laws.
 // Both are written branch-free: every operation is the scalar path's (World::compute_pair_forces,
 // the laws' evaluate(), tangential_spring()), in the same order and without contraction into
 // fused multiply-adds, so a batch gives the scalar path's bits exactly (tests/unit/
@@ -44,12 +45,20 @@ struct PairBatch {
   alignas(64) double tix[kCapacity], tiy[kCapacity], tiz[kCapacity];
   alignas(64) double tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
   alignas(64) double ox[kCapacity], oy[kCapacity], oz[kCapacity];
+  // In, for finish_tangential_batch: each contact's spring stiffness, damping and Coulomb limit
+  // as its law set them (with fn, the law's normal force, and the spring in xi).
+  alignas(64) double kt[kCapacity], ct[kCapacity], limit[kCapacity];
 };
 
 // Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,
 // without rolling friction.
 void evaluate_hertz_mindlin_batch(const contact::HertzMindlin::Params& params, double dt,
                                   PairBatch& batch) noexcept;
+
+// After the kinematics kernel and a law's normal part (kt, ct, limit, fn): the tangential springs
+// (ox, oy, oz), the forces on j (fx, fy, fz) and the torques of the arms (tix .. tjz, without
+// rolling friction), as tangential_spring() and the scalar path compute them.
+void finish_tangential_batch(double dt, contact::CoulombLimit mode, PairBatch& batch) noexcept;
 
 // The kinematics of contacts 0 .. batch.size-1, for any law.
 void compute_batch_kinematics(PairBatch& batch) noexcept;

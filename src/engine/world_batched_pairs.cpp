@@ -3,6 +3,8 @@
 // batched kinematics and the law's own function, and added to the particles as each thread goes.
 // The results are the scalar path's (world.cpp), bit for bit.
 #include <algorithm>
+#include <cstddef>
+#include <new>
 #include <omp.h>
 #include <type_traits>
 #include <variant>
@@ -15,13 +17,75 @@
 namespace tamp::engine {
 
 namespace {
+// The spring policy of the laws' evaluate() (contact/tangential/spring.hpp) that leaves the spring
+// to finish_tangential_batch: it records what the law passes in and returns the spring unchanged
+// and no force, which the batch then replaces.
+struct SpringLater {
+  PairBatch* b;
+  std::size_t q;
+  contact::TangentialResult operator()(const Vec3& xi_old, const Vec3&, const Vec3&, double,
+                                       double kt, double ct, double f_limit,
+                                       contact::CoulombLimit) const noexcept {
+    b->xix[q] = xi_old.x, b->xiy[q] = xi_old.y, b->xiz[q] = xi_old.z;
+    b->kt[q] = kt, b->ct[q] = ct, b->limit[q] = f_limit;
+    return {Vec3{}, xi_old};
+  }
+};
+
+// Law I's laws whose evaluate() takes a spring policy and uses its result only as the tangential
+// force and the new spring, with the spring the first word of the State. (Storakers' law drops
+// the spring where its stiffness vanishes: it keeps the spring inside.)
+template <class Params, class State>
+constexpr bool defers_spring = requires(const Params& p, const State& s, contact::Kinematics k) {
+  contact::evaluate(p, s, k, SpringLater{});
+};
+
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
 // output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
-// was pulled beyond its range (it gets no force).
+// was pulled beyond its range (it gets no force). The tangential springs, where the law lets
+// them, are computed for the whole batch at once afterwards (a third of EEPA's run was the
+// spring's call, contact by contact, and its branches).
 template <std::size_t I>
 void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
                   ContactStore& c, const ParticleStore& p, double dt, std::uint8_t* opened) {
-  using State = typename std::variant_alternative_t<I, contact::Law>::Law::State;
+  using Params = std::variant_alternative_t<I, contact::Law>;
+  using State = typename Params::Law::State;
+  if constexpr (defers_spring<Params, State>) {
+    static_assert(offsetof(State, xi) == 0, "the batch writes the spring at the slot's start");
+    const Params& params = *std::get_if<I>(&model.law);
+    for (std::size_t q = 0; q < b.size; ++q) {
+      const std::uint32_t k = slot[q];
+      contact::Kinematics kin;
+      kin.overlap = b.overlap[q];
+      kin.overlap_rate = b.overlap_rate[q];
+      kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
+      kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
+      kin.r_eff = b.r_eff[q];
+      kin.m_eff = b.m_eff[q];
+      kin.dt = dt;
+      State& s = *std::launder(reinterpret_cast<State*>(c.state[k]));
+      const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q});
+      s = next;
+      opened[q] = kin.overlap <= 0.0 && !contact::still_bonded(s);
+      b.fn[q] = f.normal;
+    }
+    finish_tangential_batch(dt, params.coulomb_limit, b);
+    for (std::size_t q = 0; q < b.size; ++q) {
+      const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
+      double* xi = c.state[k];
+      xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
+      const double fn = b.fn[q];
+      const Vec3 ti = Vec3{b.tix[q], b.tiy[q], b.tiz[q]} +
+                      contact::rolling_torque(model.rolling_friction, fn, p.radius[i], p.omega[i],
+                                              p.inertia[i], dt);
+      const Vec3 tj = Vec3{b.tjx[q], b.tjy[q], b.tjz[q]} +
+                      contact::rolling_torque(model.rolling_friction, fn, p.radius[j], p.omega[j],
+                                              p.inertia[j], dt);
+      b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
+      b.tjx[q] = tj.x, b.tjy[q] = tj.y, b.tjz[q] = tj.z;
+    }
+    return;
+  }
   for (std::size_t q = 0; q < b.size; ++q) {
     const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
     contact::Kinematics kin;

@@ -241,3 +241,19 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
   std::ofstream(file) << text;
   expect_fast_paths_give_the_reference_bits(io::load_case(file.string()));
 }
+
+// An elasto-plastic adhesive law without rolling friction: its normal part contact by contact,
+// its tangential springs batched (finish_tangential_batch). (Release only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForEepa) {
+  std::string text = test::read_text(kCase);
+  text = test::replaced(text, "count = 400", "count = 200");
+  text = test::replaced(
+      text, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0",
+      "normal = \"eepa\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
+      "eepa = { slope_exponent = 1.5, tensile_exponent = 1.5, plasticity_ratio = 0.5, "
+      "pull_off_force = \"-5 uN\", surface_energy = \"0.05 J/m2\", "
+      "tangential_stiffness_multiplier = 0.2857 }");
+  const fs::path file = fs::path(testing::TempDir()) / "tamp_fast_eepa.toml";
+  std::ofstream(file) << text;
+  expect_fast_paths_give_the_reference_bits(io::load_case(file.string()));
+}

@@ -58,4 +58,16 @@ inline TangentialResult tangential_spring(const Vec3& xi_old, const Vec3& n, con
   return r;
 }
 
+// The laws' evaluate() take the spring as a policy: SpringNow (the default) computes it at once;
+// the engine's batched path passes one that only records the law's stiffness, damping and limit
+// and computes the springs of a whole batch afterwards in one vectorised pass, with these bits
+// (engine/pair_batch.hpp). A law must use the result only as its tangential force and new spring.
+struct SpringNow {
+  TangentialResult operator()(const Vec3& xi_old, const Vec3& n, const Vec3& v_t, double dt,
+                              double kt, double ct, double f_limit,
+                              CoulombLimit mode) const noexcept {
+    return tangential_spring(xi_old, n, v_t, dt, kt, ct, f_limit, mode);
+  }
+};
+
 } // namespace tamp::contact
