@@ -40,6 +40,19 @@ constexpr bool defers_spring = requires(const Params& p, const State& s, contact
   contact::evaluate(p, s, k, SpringLater{});
 };
 
+// What a law sees of batch contact q, from the kinematics kernel's output.
+contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) noexcept {
+  contact::Kinematics kin;
+  kin.overlap = b.overlap[q];
+  kin.overlap_rate = b.overlap_rate[q];
+  kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
+  kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
+  kin.r_eff = b.r_eff[q];
+  kin.m_eff = b.m_eff[q];
+  kin.dt = dt;
+  return kin;
+}
+
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
 // output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
 // was pulled beyond its range (it gets no force). The tangential springs, where the law lets
@@ -55,14 +68,7 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     const Params& params = *std::get_if<I>(&model.law);
     for (std::size_t q = 0; q < b.size; ++q) {
       const std::uint32_t k = slot[q];
-      contact::Kinematics kin;
-      kin.overlap = b.overlap[q];
-      kin.overlap_rate = b.overlap_rate[q];
-      kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
-      kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
-      kin.r_eff = b.r_eff[q];
-      kin.m_eff = b.m_eff[q];
-      kin.dt = dt;
+      const contact::Kinematics kin = kinematics_of(b, q, dt);
       State& s = *std::launder(reinterpret_cast<State*>(c.state[k]));
       const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q});
       s = next;
@@ -88,14 +94,7 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   }
   for (std::size_t q = 0; q < b.size; ++q) {
     const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-    contact::Kinematics kin;
-    kin.overlap = b.overlap[q];
-    kin.overlap_rate = b.overlap_rate[q];
-    kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
-    kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
-    kin.r_eff = b.r_eff[q];
-    kin.m_eff = b.m_eff[q];
-    kin.dt = dt;
+    const contact::Kinematics kin = kinematics_of(b, q, dt);
     const contact::ContactForce f = contact::detail::commit_alternative<I>(model, c.state[k], kin);
     opened[q] =
         kin.overlap <= 0.0 && !contact::still_bonded(contact::load_state<State>(c.state[k]));

@@ -228,32 +228,35 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBits) {
   expect_fast_paths_give_the_reference_bits(io::load_case(kCase));
 }
 
-// A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists
-// (Release only, for CI time.)
-TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
+// The test case with 200 particles and the particles' pair law replaced by `law` (the lines from
+// `normal =` on), written to `name` in the test folder.
+io::Model case_with_pair_law(const std::string& law, const std::string& name) {
   std::string text = test::read_text(kCase);
   text = test::replaced(text, "count = 400", "count = 200");
   text = test::replaced(
       text, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0",
-      "normal = \"jkr\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.01\n"
-      "jkr = { surface_energy = \"0.005 J/m2\" }");
-  const fs::path file = fs::path(testing::TempDir()) / "tamp_fast_jkr.toml";
+      law);
+  const fs::path file = fs::path(testing::TempDir()) / name;
   std::ofstream(file) << text;
-  expect_fast_paths_give_the_reference_bits(io::load_case(file.string()));
+  return io::load_case(file.string());
+}
+
+// A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists
+// (Release only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
+      "normal = \"jkr\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.01\n"
+      "jkr = { surface_energy = \"0.005 J/m2\" }",
+      "tamp_fast_jkr.toml"));
 }
 
 // An elasto-plastic adhesive law without rolling friction: its normal part contact by contact,
 // its tangential springs batched (finish_tangential_batch). (Release only, for CI time.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForEepa) {
-  std::string text = test::read_text(kCase);
-  text = test::replaced(text, "count = 400", "count = 200");
-  text = test::replaced(
-      text, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0",
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
       "normal = \"eepa\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
       "eepa = { slope_exponent = 1.5, tensile_exponent = 1.5, plasticity_ratio = 0.5, "
       "pull_off_force = \"-5 uN\", surface_energy = \"0.05 J/m2\", "
-      "tangential_stiffness_multiplier = 0.2857 }");
-  const fs::path file = fs::path(testing::TempDir()) / "tamp_fast_eepa.toml";
-  std::ofstream(file) << text;
-  expect_fast_paths_give_the_reference_bits(io::load_case(file.string()));
+      "tangential_stiffness_multiplier = 0.2857 }",
+      "tamp_fast_eepa.toml"));
 }
