@@ -1,5 +1,8 @@
-# Run the tests one at a time (scripts/test.sh does): most are multi-threaded, and two OpenMP
-# processes sharing two cores slow each other down tens of times on a virtual machine.
+# With the default threads, run the tests one at a time: two OpenMP processes of two spinning
+# threads each, sharing two cores, slow each other down tens of times on a virtual machine.
+# scripts/test.sh runs two at a time with OMP_NUM_THREADS=1 and OMP_WAIT_POLICY=passive (the
+# release-threaded preset): the tests that compare thread counts set their own, and their idle
+# threads sleep (91 s against 164 s one at a time).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
