@@ -47,7 +47,7 @@ void ContactStore::rebuild(std::size_t n_particles) {
 }
 
 void ContactStore::keep_every_torque() {
-  if (torque_rows_ == TorqueRows::every && torque_row.size() == pairs.size()) return;
+  if (torque_rows_ == TorqueRows::every) return; // (rebuild and renumber reset it)
   const std::size_t np = pairs.size();
   reserve_with_headroom(torque_row, np);
   torque_row.resize(np);

@@ -126,9 +126,8 @@ template <CoulombLimit Mode, bool Clip>
     const double f_limit = friction * (fn < 0.0 ? 0.0 : fn);
 
     // The tangential spring (contact/tangential/spring.hpp).
-    const double kt = st;
     double xx, xy, xz, tx, ty, tz;
-    spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, vtx, vty, vtz, dt, kt, ct, f_limit,
+    spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, vtx, vty, vtz, dt, st, ct, f_limit,
                       xx, xy, xz, tx, ty, tz);
     b.ox[q] = xx;
     b.oy[q] = xy;

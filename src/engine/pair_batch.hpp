@@ -5,10 +5,11 @@
 // Three kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
 // for every other law, which the engine then passes contact by contact to the law's own function
 // for its normal force; and the tangential springs, forces and torques of those laws.
-// Both are written branch-free: every operation is the scalar path's (World::compute_pair_forces,
-// the laws' evaluate(), tangential_spring()), in the same order and without contraction into
-// fused multiply-adds, so a batch gives the scalar path's bits exactly (tests/unit/
-// pair_batch_test.cpp, and the die benchmark's punch force). The scalar path stays the reference.
+// All three are written branch-free: every operation is the scalar path's
+// (World::compute_pair_forces, the laws' evaluate(), tangential_spring()), in the same order and
+// without contraction into fused multiply-adds, so a batch gives the scalar path's bits exactly
+// (tests/unit/ pair_batch_test.cpp, and the die benchmark's punch force). The scalar path stays the
+// reference.
 #include <cstddef>
 #include <cstdint>
 
