@@ -444,9 +444,13 @@ def seed_001(st):
 
 def seed_003(st):
     """Limestone: the flow function with Luding's law and with EEPA."""
+    # Reduced: EEPA alone (Luding's rise is example.flow_function's), 1,000 spheres in a die of
+    # the same fill height, the lowest and highest consolidation stress. 600 spheres in a 3.3 mm
+    # die are too few: a chain of 6 spheres across carries 0.5 R* at 300 kPa.
+    small = ["powder.count=1000", "die.radius=\"4.2 mm\"", "sweep.values=[\"40 kPa\", \"360 kPa\"]"]
     curves = {}
-    for law in ("luding", "eepa"):
-        _, out = sweep(st, f"003_limestone_{law}.toml", law)
+    for law in (("eepa",) if st.reduced else ("luding", "eepa")):
+        _, out = sweep(st, f"003_limestone_{law}.toml", law, small if st.reduced else ())
         with (out / "flow_function.csv").open() as f:
             ff = list(csv.DictReader(f))
         s1 = [float(r["consolidation_stress_Pa"]) / 1e3 for r in ff]
@@ -474,8 +478,8 @@ def seed_003(st):
 
 
 SEEDS = {"000": seed_000, "001": seed_001, "002": seed_002, "003": seed_003, "004": seed_004}
-# Minutes each even scaled: CI asserts their trends through other tests (README of the seeds).
-FULL_ONLY = {"001", "003"}
+# Minutes even scaled: CI asserts its trend through other tests (docs/validation.md).
+FULL_ONLY = {"001"}
 
 
 def main():
