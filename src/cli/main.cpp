@@ -237,13 +237,20 @@ int main(int argc, char** argv) {
           "  {:.2f} ns per contact-step; peak memory {:.1f} MiB, {:.0f} bytes per particle\n",
           r.ns_per_contact_step, static_cast<double>(r.peak_bytes) / 1048576.0,
           static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
+      const double rest = r.seconds - r.neighbour_seconds - r.pair_seconds - r.wall_seconds;
+      fmt::print("  stages: neighbours {:.3f} s, pairs {:.3f} s ({:.2f} ns per pair contact-step), "
+                 "walls {:.3f} s, integration and the rest {:.3f} s\n",
+                 r.neighbour_seconds, r.pair_seconds, r.pair_ns_per_contact_step, r.wall_seconds,
+                 rest);
       fmt::print(
           "RESULT code=tamp N={} threads={} steps={} seconds={:.6g} psps={:.6g} Fpunch_N={:.8g} "
           "contacts={} zpunch={:.8g} ns_per_contact_step={:.6g} peak_bytes={} pairs={} "
-          "rebuilds={}\n",
+          "rebuilds={} pair_ns_per_contact_step={:.6g} neighbour_s={:.6g} pair_s={:.6g} "
+          "wall_s={:.6g}\n",
           r.particles, bench_opts.threads, bench_opts.timed_steps, r.seconds,
           r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z, r.ns_per_contact_step,
-          r.peak_bytes, r.candidate_pairs, r.rebuilds);
+          r.peak_bytes, r.candidate_pairs, r.rebuilds, r.pair_ns_per_contact_step,
+          r.neighbour_seconds, r.pair_seconds, r.wall_seconds);
       return 0;
     }
   } catch (const tamp::process::Stopped& e) {

@@ -162,14 +162,17 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   world.walls[ip].set_motion(down, world.time());
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t rebuilds_before = world.rebuilds();
-  double contact_steps = 0.0;
+  double contact_steps = 0.0, pair_contact_steps = 0.0;
+  world.time_stages(true);
   for (long s = 0; s < o.timed_steps; ++s) {
     world.step();
     double contacts = static_cast<double>(world.touching_pairs());
+    pair_contact_steps += contacts;
     for (const auto& w : world.walls) contacts += static_cast<double>(w.contacts);
     contact_steps += contacts;
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const engine::StageSeconds stages = world.stage_seconds();
 
   BenchResult r;
   r.particles = world.particles.size();
@@ -182,6 +185,10 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   r.rebuilds = world.rebuilds() - rebuilds_before;
   r.punch_z = world.walls[ip].point.z;
   r.ns_per_contact_step = 1e9 * secs / contact_steps;
+  r.pair_ns_per_contact_step = 1e9 * stages.pairs / pair_contact_steps;
+  r.neighbour_seconds = stages.neighbours;
+  r.pair_seconds = stages.pairs;
+  r.wall_seconds = stages.walls;
   r.peak_bytes = peak_resident_bytes();
   return r;
 }

@@ -26,7 +26,13 @@ struct BenchResult {
   std::int64_t rebuilds = 0;       // neighbour-list builds in the timed steps
   double punch_z = 0.0;
   double ns_per_contact_step = 0.0; // timed seconds per (particle pair + wall) contact and step
-  std::size_t peak_bytes = 0;       // peak resident memory of the process
+  // The pair stage alone (kinematics of every candidate pair, the law, the sums per particle)
+  // per particle-pair contact and step: the law's cost without the per-particle work.
+  double pair_ns_per_contact_step = 0.0;
+  double neighbour_seconds = 0.0; // timed seconds in each stage (engine/stage_clock.hpp)
+  double pair_seconds = 0.0;
+  double wall_seconds = 0.0;
+  std::size_t peak_bytes = 0; // peak resident memory of the process
 };
 
 BenchResult run_peer_benchmark(const BenchOptions& options);

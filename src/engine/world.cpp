@@ -478,13 +478,20 @@ void World::gather_forces() {
 }
 
 void World::compute_forces() {
-  if (needs_rebuild()) rebuild_neighbours();
-  if (uniform_pair_model_ >= 0 && !reference_only_) { // sets force = gravity + pair forces
-    compute_pair_forces_batched();
-  } else {
-    compute_pair_forces();
-    gather_forces(); // sets force = gravity + pair forces
+  if (needs_rebuild()) {
+    const StageTimer timer(time_stages_, stage_seconds_.neighbours);
+    rebuild_neighbours();
   }
+  {
+    const StageTimer timer(time_stages_, stage_seconds_.pairs);
+    if (uniform_pair_model_ >= 0 && !reference_only_) { // sets force = gravity + pair forces
+      compute_pair_forces_batched();
+    } else {
+      compute_pair_forces();
+      gather_forces(); // sets force = gravity + pair forces
+    }
+  }
+  const StageTimer timer(time_stages_, stage_seconds_.walls);
   compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
   gather_body_forces();
   forces_valid_ = true;

@@ -11,6 +11,7 @@
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/rigid_bodies.hpp"
+#include "engine/stage_clock.hpp"
 #include "engine/wall.hpp"
 #include "engine/wall_contacts.hpp"
 #include "powder/clump.hpp"
@@ -90,6 +91,13 @@ public:
     wall_reach_valid_ = false;
   }
 
+  // Times the stages of compute_forces from now on (engine/stage_clock.hpp), from zero.
+  void time_stages(bool on) noexcept {
+    time_stages_ = on;
+    stage_seconds_ = {};
+  }
+  const StageSeconds& stage_seconds() const noexcept { return stage_seconds_; }
+
   std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
 
@@ -168,6 +176,8 @@ private:
   bool cohesive_ = false;          // some law acts beyond contact (JKR): open pairs are checked
   double max_speed2_ = 0.0;        // of the last step
   std::size_t capped_ = 0;         // particles slowed to the velocity cap in the last step
+  bool time_stages_ = false;
+  StageSeconds stage_seconds_;
 };
 
 } // namespace tamp::engine

@@ -1,0 +1,33 @@
+#pragma once
+// Wall time spent in each stage of the force evaluation, for `tamp bench`: where a step's time
+// goes, and a law's cost per contact from the pair stage alone (the per-particle work of the
+// integration, the cells and the walls left out). Off by default: then a stage costs one branch.
+#include <chrono>
+
+namespace tamp::engine {
+
+struct StageSeconds {
+  double neighbours = 0.0; // cell search, candidate pairs, history carried over, re-ordering
+  double pairs = 0.0;      // pair kinematics, the laws and the forces' sums per particle
+  double walls = 0.0;      // wall entries and forces, the clumps' sums
+};
+
+// Adds the time from its construction to its destruction to `seconds`, if `on`.
+class StageTimer {
+public:
+  StageTimer(bool on, double& seconds) noexcept : seconds_(on ? &seconds : nullptr) {
+    if (seconds_) start_ = std::chrono::steady_clock::now();
+  }
+  ~StageTimer() {
+    if (seconds_)
+      *seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+private:
+  double* seconds_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+} // namespace tamp::engine
