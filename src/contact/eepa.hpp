@@ -49,11 +49,13 @@ struct Eepa {
     EepaDamping damping = EepaDamping::tangent;
     CoulombLimit coulomb_limit = CoulombLimit::total;
 
-    double k1_for(double r_eff) const noexcept {
+    double k1_for(double r_eff) const noexcept { return k1_for(r_eff, n); }
+    // With the slope exponent given (the batched path's compile-time one: the same value).
+    double k1_for(double r_eff, double slope) const noexcept {
       if (k1 > 0.0) return k1;
-      const double r_power = n == 1.5   ? std::sqrt(r_eff)
-                             : n == 1.0 ? r_eff
-                                        : std::pow(r_eff, 2.0 - n);
+      const double r_power = slope == 1.5   ? std::sqrt(r_eff)
+                             : slope == 1.0 ? r_eff
+                                            : std::pow(r_eff, 2.0 - slope);
       return (4.0 / 3.0) * e_eff * r_power;
     }
   };
@@ -94,16 +96,32 @@ inline double root_n(double x, double n) noexcept {
   if (n == 2.0) return std::sqrt(x);
   return std::pow(x, 1.0 / n);
 }
+
+// The slope and tensile exponents as the case gives them, read at every call.
+struct AnyExponents {
+  static double n(const Eepa::Params& p) noexcept { return p.n; }
+  static double chi(const Eepa::Params& p) noexcept { return p.chi; }
+};
+// Exponents known at compile time (in halves: 3 is 3/2), for the batched path: pow_n and root_n
+// fold into the same sqrt, cbrt and products they compute at run time, so the bits are the same,
+// and sqrt(delta) is computed once instead of once in each power's branch.
+template <int TwiceN, int TwiceChi> struct FixedExponents {
+  static constexpr double n(const Eepa::Params&) noexcept { return TwiceN / 2.0; }
+  static constexpr double chi(const Eepa::Params&) noexcept { return TwiceChi / 2.0; }
+  static bool fit(const Eepa::Params& p) noexcept {
+    return p.n == TwiceN / 2.0 && p.chi == TwiceChi / 2.0;
+  }
+};
 } // namespace eepa_detail
 
-template <class Spring = SpringNow>
+template <class Spring = SpringNow, class Exponents = eepa_detail::AnyExponents>
 inline std::pair<ContactForce, Eepa::State> evaluate(const Eepa::Params& p, const Eepa::State& s,
-                                                     const Kinematics& k,
-                                                     const Spring& spring = {}) noexcept {
+                                                     const Kinematics& k, const Spring& spring = {},
+                                                     Exponents = {}) noexcept {
   using eepa_detail::pow_n;
   using eepa_detail::root_n;
-  const double d = k.overlap, n = p.n;
-  const double k1 = p.k1_for(k.r_eff);
+  const double d = k.overlap, n = Exponents::n(p), chi = Exponents::chi(p);
+  const double k1 = p.k1_for(k.r_eff, n);
   const double k2 = k1 / (1.0 - p.lambda_p);
   const double dn = pow_n(d, n);
   Eepa::State next = s;
@@ -120,12 +138,12 @@ inline std::pair<ContactForce, Eepa::State> evaluate(const Eepa::Params& p, cons
       // RECONSTRUCTED: load-dependent adhesion from the surface energy.
       const double reach = 1.5 * M_PI * p.surface_energy * std::sqrt(k.r_eff * next.delta_p);
       const double dmin_n = pow_n(next.delta_p, n) - reach / k2;
-      next.k_adh = dmin_n > 0.0 ? reach / pow_n(root_n(dmin_n, n), p.chi) : 0.0;
+      next.k_adh = dmin_n > 0.0 ? reach / pow_n(root_n(dmin_n, n), chi) : 0.0;
     }
     f_hys = f_load;
     k_tan = n * k1 * pow_n(d, n - 1.0);
   } else {
-    const double f_adh = -next.k_adh * pow_n(d, p.chi);
+    const double f_adh = -next.k_adh * pow_n(d, chi);
     // k_adh = 0 with a surface energy means no intersection: unload along k2 to separation.
     const bool has_adhesive = next.k_adh > 0.0;
     if (!has_adhesive || f_unload > f_adh) {
@@ -134,8 +152,8 @@ inline std::pair<ContactForce, Eepa::State> evaluate(const Eepa::Params& p, cons
     } else {
       // RECONSTRUCTED: the k2 line is moved through the current point (reload from here).
       f_hys = f_adh;
-      next.delta_p = root_n(dn + next.k_adh / k2 * pow_n(d, p.chi), n);
-      k_tan = p.chi * next.k_adh * pow_n(d, p.chi - 1.0);
+      next.delta_p = root_n(dn + next.k_adh / k2 * pow_n(d, chi), n);
+      k_tan = chi * next.k_adh * pow_n(d, chi - 1.0);
       adhesive = true;
     }
   }
@@ -146,7 +164,7 @@ inline std::pair<ContactForce, Eepa::State> evaluate(const Eepa::Params& p, cons
   const double kt = std::max(p.mt * n * k1 * pow_n(d, n - 1.0), 1e-300);
   const double ct = 2.0 * p.beta * std::sqrt(k.m_eff * kt);
   // Thakur 2014 eq. 13: the limit counts from the adhesive line, so it is zero when adhesive.
-  const double limit = adhesive ? 0.0 : p.friction * std::abs(f_hys + next.k_adh * pow_n(d, p.chi));
+  const double limit = adhesive ? 0.0 : p.friction * std::abs(f_hys + next.k_adh * pow_n(d, chi));
   const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, kt, ct, limit, p.coulomb_limit);
   next.xi = t.xi;
   return {ContactForce{fn, t.force, k_tan}, next};

@@ -251,7 +251,8 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
 }
 
 // An elasto-plastic adhesive law without rolling friction: its normal part contact by contact,
-// its tangential springs batched (finish_tangential_batch). (Release only, for CI time.)
+// with its exponents known at compile time (3/2 here, 1 in the next case), its tangential springs
+// batched (finish_tangential_batch). (Release only, for CI time.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForEepa) {
   expect_fast_paths_give_the_reference_bits(case_with_pair_law(
       "normal = \"eepa\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
@@ -259,4 +260,14 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForEepa) {
       "pull_off_force = \"-5 uN\", surface_energy = \"0.05 J/m2\", "
       "tangential_stiffness_multiplier = 0.2857 }",
       "tamp_fast_eepa.toml"));
+}
+
+// EEPA in seed 003's linear form: k1 and a constant k_adh given, the adhesive branch reached.
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForLinearEepa) {
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
+      "normal = \"eepa\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
+      "eepa = { slope_exponent = 1.0, tensile_exponent = 1.0, loading_stiffness = 2.0e3, "
+      "plasticity_ratio = 0.8, adhesive_stiffness = 1.0e3, pull_off_force = \"-5 uN\", "
+      "tangential_stiffness_multiplier = 0.2857 }",
+      "tamp_fast_eepa_linear.toml"));
 }
