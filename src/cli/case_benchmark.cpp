@@ -33,12 +33,14 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     const engine::Wall& lower = world.walls[die.lower];
     StageTiming t;
     t.name = spec.name;
-    double contact_steps = 0.0;
+    double contact_steps = 0.0, pair_contact_steps = 0.0;
+    world.time_stages(true);
     const auto t0 = std::chrono::steady_clock::now();
     while (!stage->done(ctx)) {
       world.step();
       ++t.steps;
       double contacts = static_cast<double>(world.touching_pairs());
+      pair_contact_steps += contacts;
       for (const auto& w : world.walls) contacts += static_cast<double>(w.contacts);
       contact_steps += contacts;
       const double pressure = upper.force.z / die.punch_area();
@@ -54,6 +56,9 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     t.particle_steps_per_second = t.seconds > 0.0 ? particle_steps / t.seconds : 0.0;
     t.mean_contacts = t.steps > 0 ? contact_steps / static_cast<double>(t.steps) : 0.0;
     t.ns_per_contact_step = contact_steps > 0.0 ? 1e9 * t.seconds / contact_steps : 0.0;
+    t.stage_seconds = world.stage_seconds();
+    t.pair_ns_per_contact_step =
+        pair_contact_steps > 0.0 ? 1e9 * t.stage_seconds.pairs / pair_contact_steps : 0.0;
     out.stages.push_back(t);
   }
   out.particles = world.particles.size();

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/stage_clock.hpp"
+
 namespace tamp::cli {
 
 struct StageTiming {
@@ -13,6 +15,9 @@ struct StageTiming {
   double particle_steps_per_second = 0.0;
   double mean_contacts = 0.0; // touching particle pairs plus wall contacts, per step
   double ns_per_contact_step = 0.0;
+  // The pair stage alone per particle-pair contact and step (engine/stage_clock.hpp).
+  double pair_ns_per_contact_step = 0.0;
+  engine::StageSeconds stage_seconds; // where the stage's time went
 };
 
 struct CaseBenchResult {

@@ -207,20 +207,30 @@ int main(int argc, char** argv) {
       const auto r = tamp::cli::run_case_benchmark(bench_case, bench_sets, bench_opts.threads);
       fmt::print("tamp bench: {} with {} particles on {} thread(s)\n", bench_case, r.particles,
                  bench_opts.threads);
-      fmt::print("  {:<10} {:>9} {:>9} {:>17} {:>14} {:>20}\n", "stage", "steps", "seconds",
-                 "particle-steps/s", "mean contacts", "ns per contact-step");
+      fmt::print("  {:<10} {:>9} {:>9} {:>17} {:>14} {:>20} {:>22}\n", "stage", "steps", "seconds",
+                 "particle-steps/s", "mean contacts", "ns per contact-step",
+                 "pair stage per contact");
       for (const auto& t : r.stages)
-        fmt::print("  {:<10} {:>9} {:>9.3f} {:>17.4g} {:>14.1f} {:>20.2f}\n", t.name, t.steps,
-                   t.seconds, t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step);
+        fmt::print("  {:<10} {:>9} {:>9.3f} {:>17.4g} {:>14.1f} {:>20.2f} {:>22.2f}\n", t.name,
+                   t.steps, t.seconds, t.particle_steps_per_second, t.mean_contacts,
+                   t.ns_per_contact_step, t.pair_ns_per_contact_step);
+      fmt::print("  {:<10} {:>12} {:>9} {:>9} {:>9}   (seconds)\n", "stage", "neighbours", "pairs",
+                 "walls", "the rest");
+      for (const auto& t : r.stages) {
+        const auto& st = t.stage_seconds;
+        fmt::print("  {:<10} {:>12.3f} {:>9.3f} {:>9.3f} {:>9.3f}\n", t.name, st.neighbours,
+                   st.pairs, st.walls, t.seconds - st.neighbours - st.pairs - st.walls);
+      }
       fmt::print("  peak memory {:.1f} MiB, {:.0f} bytes per particle\n",
                  static_cast<double>(r.peak_bytes) / 1048576.0,
                  static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
       for (const auto& t : r.stages)
         fmt::print("RESULT code=tamp case={} stage={} N={} threads={} steps={} seconds={:.6g} "
-                   "psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} peak_bytes={}\n",
+                   "psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} peak_bytes={} "
+                   "pair_ns_per_contact_step={:.6g}\n",
                    bench_case, t.name, r.particles, bench_opts.threads, t.steps, t.seconds,
                    t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step,
-                   r.peak_bytes);
+                   r.peak_bytes, t.pair_ns_per_contact_step);
       return 0;
     }
     if (*bench) {
