@@ -155,9 +155,13 @@ struct Storakers {
   }
 };
 
-// Valid for any overlap while the contact is bonded (the bond acts beyond contact).
+// Valid for any overlap while the contact is bonded (the bond acts beyond contact). Where the
+// spring's stiffness vanishes (the bond's branch) the spring is dropped: its result is not used
+// and the spring restarts from zero; the batched path (`Spring` = its recorder) drops the same.
+template <class Spring = SpringNow>
 inline std::pair<ContactForce, Storakers::State>
-evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics& k) noexcept {
+evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics& k,
+         const Spring& spring = {}) noexcept {
   const double d = k.overlap, r = k.r_eff;
   Storakers::State next = s;
   double fe, stiffness, radius;
@@ -191,8 +195,8 @@ evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics
   const double fn = fe + cn * k.overlap_rate;
   const double st = 8.0 * p.g_eff * radius;
   const double ct = 2.0 * kSqrt5Over6 * p.beta * std::sqrt(st * k.m_eff);
-  const auto t = tangential_spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct,
-                                   p.friction * std::max(fn, 0.0), p.coulomb_limit);
+  const auto t = spring(s.xi, k.normal, k.v_tangential, k.dt, st, ct,
+                        p.friction * std::max(fn, 0.0), p.coulomb_limit);
   next.xi = st > 0.0 ? t.xi : Vec3{};
   return {ContactForce{fn, st > 0.0 ? t.force : Vec3{}, stiffness}, next};
 }

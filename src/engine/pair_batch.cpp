@@ -171,7 +171,7 @@ void evaluate_hertz_mindlin_batch(const HertzMindlin::Params& params, double dt,
 }
 
 namespace {
-template <CoulombLimit Mode>
+template <CoulombLimit Mode, bool DropSoft>
 [[gnu::always_inline]] inline void finish_pass(double dt, PairBatch& b) noexcept {
   const std::size_t count = b.size;
 #pragma omp simd
@@ -180,6 +180,11 @@ template <CoulombLimit Mode>
     double xx, xy, xz, tx, ty, tz;
     spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, b.vtx[q], b.vty[q], b.vtz[q], dt,
                       b.kt[q], b.ct[q], b.limit[q], xx, xy, xz, tx, ty, tz);
+    if constexpr (DropSoft) { // (a zero stiffness never slides: no division by it above)
+      const bool soft = !(b.kt[q] > 0.0);
+      xx = soft ? 0.0 : xx, xy = soft ? 0.0 : xy, xz = soft ? 0.0 : xz;
+      tx = soft ? 0.0 : tx, ty = soft ? 0.0 : ty, tz = soft ? 0.0 : tz;
+    }
     b.ox[q] = xx, b.oy[q] = xy, b.oz[q] = xz;
     // The force on j (f_n n + f_t, as Vec3's operators compute it) and the arms' moments of it;
     // the engine adds the rolling torques.
@@ -202,11 +207,17 @@ template <CoulombLimit Mode>
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 [[gnu::target_clones("avx512f", "avx2", "default")]]
 #endif
-void finish_tangential_batch(double dt, contact::CoulombLimit mode, PairBatch& batch) noexcept {
-  if (mode == CoulombLimit::spring)
-    finish_pass<CoulombLimit::spring>(dt, batch);
+void finish_tangential_batch(double dt, contact::CoulombLimit mode, bool drop_soft_springs,
+                             PairBatch& batch) noexcept {
+  const bool spring = mode == CoulombLimit::spring;
+  if (spring && drop_soft_springs)
+    finish_pass<CoulombLimit::spring, true>(dt, batch);
+  else if (spring)
+    finish_pass<CoulombLimit::spring, false>(dt, batch);
+  else if (drop_soft_springs)
+    finish_pass<CoulombLimit::total, true>(dt, batch);
   else
-    finish_pass<CoulombLimit::total>(dt, batch);
+    finish_pass<CoulombLimit::total, false>(dt, batch);
 }
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)

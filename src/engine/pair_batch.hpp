@@ -58,8 +58,11 @@ void evaluate_hertz_mindlin_batch(const contact::HertzMindlin::Params& params, d
 
 // After the kinematics kernel and a law's normal part (kt, ct, limit, fn): the tangential springs
 // (ox, oy, oz), the forces on j (fx, fy, fz) and the torques of the arms (tix .. tjz, without
-// rolling friction), as tangential_spring() and the scalar path compute them.
-void finish_tangential_batch(double dt, contact::CoulombLimit mode, PairBatch& batch) noexcept;
+// rolling friction), as tangential_spring() and the scalar path compute them. With
+// `drop_soft_springs` (Storakers' law), a contact whose spring stiffness is not positive gets no
+// tangential force and its spring restarts from zero, as the law does it.
+void finish_tangential_batch(double dt, contact::CoulombLimit mode, bool drop_soft_springs,
+                             PairBatch& batch) noexcept;
 
 // The kinematics of contacts 0 .. batch.size-1, for any law.
 void compute_batch_kinematics(PairBatch& batch) noexcept;

@@ -34,7 +34,7 @@ struct SpringLater {
 
 // Law I's laws whose evaluate() takes a spring policy and uses its result only as the tangential
 // force and the new spring, with the spring the first word of the State. (Storakers' law drops
-// the spring where its stiffness vanishes: it keeps the spring inside.)
+// the spring where its stiffness vanishes: finish_tangential_batch drops the same.)
 template <class Params, class State>
 constexpr bool defers_spring = requires(const Params& p, const State& s, contact::Kinematics k) {
   contact::evaluate(p, s, k, SpringLater{});
@@ -92,7 +92,8 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     } else {
       each_contact();
     }
-    finish_tangential_batch(dt, params.coulomb_limit, b);
+    finish_tangential_batch(dt, params.coulomb_limit,
+                            std::is_same_v<Params, contact::Storakers::Params>, b);
     for (std::size_t q = 0; q < b.size; ++q) {
       const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
       double* xi = c.state[k];

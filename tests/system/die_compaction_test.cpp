@@ -229,10 +229,15 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBits) {
 }
 
 // The test case with 200 particles and the particles' pair law replaced by `law` (the lines from
-// `normal =` on), written to `name` in the test folder.
-io::Model case_with_pair_law(const std::string& law, const std::string& name) {
+// `normal =` on), the powder's material given the lines `material` too, written to `name` in the
+// test folder.
+io::Model case_with_pair_law(const std::string& law, const std::string& name,
+                             const std::string& material = "") {
   std::string text = test::read_text(kCase);
   text = test::replaced(text, "count = 400", "count = 200");
+  if (!material.empty())
+    text = test::replaced(text, "poisson_ratio = 0.3\n\n[materials.steel]",
+                          "poisson_ratio = 0.3\n" + material + "\n\n[materials.steel]");
   text = test::replaced(
       text, "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0",
       law);
@@ -260,6 +265,16 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForEepa) {
       "pull_off_force = \"-5 uN\", surface_energy = \"0.05 J/m2\", "
       "tangential_stiffness_multiplier = 0.2857 }",
       "tamp_fast_eepa.toml"));
+}
+
+// Storakers' law with bonds (yield at E/100): the similarity branch, the elastic unloading and the
+// bonds, whose springs are dropped (finish_tangential_batch's drop_soft_springs). (Release only.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForStorakers) {
+  io::Model model = case_with_pair_law(
+      "normal = \"storakers\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
+      "storakers = { hardening_exponent = 10, bond_strength_ratio = 0.02, bond_length = 0.005 }",
+      "tamp_fast_storakers.toml", "yield_stress = \"1 MPa\"");
+  expect_fast_paths_give_the_reference_bits(model);
 }
 
 // EEPA in seed 003's linear form: k1 and a constant k_adh given, the adhesive branch reached.
