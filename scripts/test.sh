@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command (and what CI runs): install dependencies, build, and run the whole
-# test suite in Release (the examples' and seeds' whole runs two at a time, one thread each), then
-# the fast tests again under AddressSanitizer + UBSan, then a bounded libFuzzer run of the
+# test suite in Release (two at a time, one thread each unless a test sets more), then the fast
+# tests again under AddressSanitizer + UBSan (the same way), then a bounded libFuzzer run of the
 # case-file parser, then the LAMMPS plugin's tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,8 +17,9 @@ phase() {
 phase "setup" scripts/setup.sh
 phase "format" scripts/check_format.sh
 phase "release build" scripts/build.sh release
-phase "release tests" ctest --preset release-threaded
-phase "release whole runs" ctest --preset release-whole-runs
+# One ctest for all of them (two at a time, one thread unless a test sets more): the longest
+# runs start first (COST), and no phase ends with one test running alone.
+phase "release tests" ctest --preset release-ci
 phase "asan build" scripts/build.sh asan
 phase "asan tests" env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --preset asan

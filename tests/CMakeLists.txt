@@ -1,8 +1,9 @@
 # With the default threads, run the tests one at a time: two OpenMP processes of two spinning
 # threads each, sharing two cores, slow each other down tens of times on a virtual machine.
 # scripts/test.sh runs two at a time with OMP_NUM_THREADS=1 and OMP_WAIT_POLICY=passive (the
-# release-threaded preset): the tests that compare thread counts set their own, and their idle
-# threads sleep (91 s against 164 s one at a time).
+# release-ci and asan presets): the tests that compare thread counts set their own, and their idle
+# threads sleep (91 s against 164 s one at a time for the Release tests without the whole runs;
+# 58 s against 118 s for the sanitizer build's).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
