@@ -8,8 +8,9 @@ exit status is 1.
 
   validate.py TAMP OUTDIR [--reduced] [--seed 000 --seed 002 ...]
 
---reduced runs the versions CI runs (tests/CMakeLists.txt: seeds.reduced): fewer particles and
-fewer points, seconds each, with the same checks. The full versions take minutes each on 2 cores.
+--reduced runs the versions CI runs (tests/CMakeLists.txt: seeds.reduced, seeds.reduced_003):
+fewer particles and fewer points, seconds each, with the same checks. The full versions take
+minutes each on 2 cores.
 """
 import argparse
 import csv
