@@ -32,9 +32,9 @@ struct SpringLater {
   }
 };
 
-// Law I's laws whose evaluate() takes a spring policy and uses its result only as the tangential
-// force and the new spring, with the spring the first word of the State. (Storakers' law drops
-// the spring where its stiffness vanishes: finish_tangential_batch drops the same.)
+// Whether a law's evaluate() takes a spring policy. Every law does, and uses the result only as
+// its tangential force and new spring, with the spring the first word of the State (Storakers'
+// law drops the spring where its stiffness vanishes: finish_tangential_batch drops the same).
 template <class Params, class State>
 constexpr bool defers_spring = requires(const Params& p, const State& s, contact::Kinematics k) {
   contact::evaluate(p, s, k, SpringLater{});
@@ -55,76 +55,56 @@ contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) 
 
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
 // output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
-// was pulled beyond its range (it gets no force). The tangential springs, where the law lets
-// them, are computed for the whole batch at once afterwards (a third of EEPA's run was the
-// spring's call, contact by contact, and its branches).
+// was pulled beyond its range (it gets no force). The tangential springs are computed for the
+// whole batch at once afterwards (a third of EEPA's run was the spring's call, contact by
+// contact, and its branches).
 template <std::size_t I>
 void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
                   ContactStore& c, const ParticleStore& p, double dt, std::uint8_t* opened) {
   using Params = std::variant_alternative_t<I, contact::Law>;
   using State = typename Params::Law::State;
-  if constexpr (defers_spring<Params, State>) {
-    static_assert(offsetof(State, xi) == 0, "the batch writes the spring at the slot's start");
-    const Params& params = *std::get_if<I>(&model.law);
-    // `policy...`: what the law takes after the spring (EEPA: its exponents).
-    auto each_contact = [&](auto... policy) {
-      for (std::size_t q = 0; q < b.size; ++q) {
-        const std::uint32_t k = slot[q];
-        const contact::Kinematics kin = kinematics_of(b, q, dt);
-        State& s = *std::launder(reinterpret_cast<State*>(c.state[k]));
-        const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q}, policy...);
-        s = next;
-        opened[q] = kin.overlap <= 0.0 && !contact::still_bonded(s);
-        b.fn[q] = f.normal;
-      }
-    };
-    if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
-      // EEPA's usual exponents at compile time (Hertz-like 3/2, linear 1): 16 % off its die
-      // benchmark.
-      using Hertzian = contact::eepa_detail::FixedExponents<3, 3>;
-      using Linear = contact::eepa_detail::FixedExponents<2, 2>;
-      if (Hertzian::fit(params))
-        each_contact(Hertzian{});
-      else if (Linear::fit(params))
-        each_contact(Linear{});
-      else
-        each_contact();
-    } else {
-      each_contact();
-    }
-    finish_tangential_batch(dt, params.coulomb_limit,
-                            std::is_same_v<Params, contact::Storakers::Params>, b);
+  static_assert(defers_spring<Params, State>, "the law's evaluate() must take a spring policy");
+  static_assert(offsetof(State, xi) == 0, "the batch writes the spring at the slot's start");
+  const Params& params = *std::get_if<I>(&model.law);
+  // `policy...`: what the law takes after the spring (EEPA: its exponents).
+  auto each_contact = [&](auto... policy) {
     for (std::size_t q = 0; q < b.size; ++q) {
-      const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-      double* xi = c.state[k];
-      xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
-      const double fn = b.fn[q];
-      const Vec3 ti = Vec3{b.tix[q], b.tiy[q], b.tiz[q]} +
-                      contact::rolling_torque(model.rolling_friction, fn, p.radius[i], p.omega[i],
-                                              p.inertia[i], dt);
-      const Vec3 tj = Vec3{b.tjx[q], b.tjy[q], b.tjz[q]} +
-                      contact::rolling_torque(model.rolling_friction, fn, p.radius[j], p.omega[j],
-                                              p.inertia[j], dt);
-      b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
-      b.tjx[q] = tj.x, b.tjy[q] = tj.y, b.tjz[q] = tj.z;
+      const std::uint32_t k = slot[q];
+      const contact::Kinematics kin = kinematics_of(b, q, dt);
+      State& s = *std::launder(reinterpret_cast<State*>(c.state[k]));
+      const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q}, policy...);
+      s = next;
+      opened[q] = kin.overlap <= 0.0 && !contact::still_bonded(s);
+      b.fn[q] = f.normal;
     }
-    return;
+  };
+  if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
+    // EEPA's usual exponents at compile time (Hertz-like 3/2, linear 1): 16 % off its die
+    // benchmark.
+    using Hertzian = contact::eepa_detail::FixedExponents<3, 3>;
+    using Linear = contact::eepa_detail::FixedExponents<2, 2>;
+    if (Hertzian::fit(params))
+      each_contact(Hertzian{});
+    else if (Linear::fit(params))
+      each_contact(Linear{});
+    else
+      each_contact();
+  } else {
+    each_contact();
   }
+  finish_tangential_batch(dt, params.coulomb_limit,
+                          std::is_same_v<Params, contact::Storakers::Params>, b);
   for (std::size_t q = 0; q < b.size; ++q) {
     const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-    const contact::Kinematics kin = kinematics_of(b, q, dt);
-    const contact::ContactForce f = contact::detail::commit_alternative<I>(model, c.state[k], kin);
-    opened[q] =
-        kin.overlap <= 0.0 && !contact::still_bonded(contact::load_state<State>(c.state[k]));
-    const Vec3 fj = f.normal * kin.normal + f.tangential;
-    b.fx[q] = fj.x, b.fy[q] = fj.y, b.fz[q] = fj.z;
-    b.fn[q] = f.normal;
-    const Vec3 ti = cross(Vec3{b.aix[q], b.aiy[q], b.aiz[q]}, -fj) +
-                    contact::rolling_torque(model.rolling_friction, f.normal, p.radius[i],
-                                            p.omega[i], p.inertia[i], dt);
-    const Vec3 tj = cross(Vec3{b.ajx[q], b.ajy[q], b.ajz[q]}, fj) +
-                    contact::rolling_torque(model.rolling_friction, f.normal, p.radius[j],
-                                            p.omega[j], p.inertia[j], dt);
+    double* xi = c.state[k];
+    xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
+    const double fn = b.fn[q];
+    const Vec3 ti = Vec3{b.tix[q], b.tiy[q], b.tiz[q]} +
+                    contact::rolling_torque(model.rolling_friction, fn, p.radius[i], p.omega[i],
+                                            p.inertia[i], dt);
+    const Vec3 tj = Vec3{b.tjx[q], b.tjy[q], b.tjz[q]} +
+                    contact::rolling_torque(model.rolling_friction, fn, p.radius[j], p.omega[j],
+                                            p.inertia[j], dt);
     b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
     b.tjx[q] = tj.x, b.tjy[q] = tj.y, b.tjz[q] = tj.z;
   }

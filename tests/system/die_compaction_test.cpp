@@ -1,6 +1,7 @@
 // Small die compactions that assert physics: no particle lost, the bed comes to rest, density
 // rises with punch travel, punch force equals the sum of its contact forces, mass is conserved,
 // the bed springs back, and the result does not depend on the thread count.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -112,6 +113,29 @@ TEST(DieCompaction, FullProcessObeysThePhysics) {
     EXPECT_EQ(s.rows.back()[s.col("stage")], "release");
     EXPECT_EQ(s.num(s.rows.size() - 1, "upper_punch_force_N"), 0.0);
   }
+}
+
+// The stage clock of `tamp bench`: off, it counts nothing; on, each stage's time is counted and
+// together they stay within the wall time of the steps.
+TEST(DieCompactionEngine, StageClockCountsEachStageWithinTheWallTime) {
+  const io::Model model = io::load_case(kCase);
+  test::StageRunner r(model);
+  r.run(0); // fill
+  r.world.step();
+  EXPECT_EQ(r.world.stage_seconds().pairs, 0.0);
+  r.world.time_stages(true);
+  const auto t0 = std::chrono::steady_clock::now();
+  r.run(1); // settle: its first step builds the lists again
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const engine::StageSeconds& st = r.world.stage_seconds();
+  EXPECT_GT(st.neighbours, 0.0);
+  EXPECT_GT(st.pairs, 0.0);
+  EXPECT_GT(st.walls, 0.0);
+  EXPECT_LE(st.neighbours + st.pairs + st.walls, wall);
+  r.world.time_stages(false);
+  EXPECT_EQ(r.world.stage_seconds().pairs, 0.0);
+  r.world.step();
+  EXPECT_EQ(r.world.stage_seconds().pairs, 0.0);
 }
 
 TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
