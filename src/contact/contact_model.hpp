@@ -91,6 +91,18 @@ struct ContactModel {
   }
 };
 
+// `to = from`, a double at a time. The plain assignment of a State was compiled into 16-byte
+// loads of the stack copy that evaluate() had written 8 bytes at a time: such a load cannot take
+// its data from the two stores still in flight (no store-to-load forwarding) and waits for them,
+// three times per contact-step for the Storakers history (a quarter of its pair stage).
+template <class State> inline void copy_state(const State& from, State& to) noexcept {
+  static_assert(sizeof(State) % sizeof(double) == 0 && alignof(State) == alignof(double));
+  const double* src = reinterpret_cast<const double*>(&from);
+  double* dst = reinterpret_cast<double*>(&to);
+#pragma GCC unroll 8
+  for (std::size_t w = 0; w < sizeof(State) / sizeof(double); ++w) dst[w] = src[w];
+}
+
 namespace detail {
 template <std::size_t I>
 [[gnu::always_inline]] inline ContactForce commit_alternative(const ContactModel& m, double* slot,
@@ -103,7 +115,7 @@ template <std::size_t I>
   // history round-trip through the stack at every contact-step, 22 % of a bonded bed's run.
   State& s = *std::launder(reinterpret_cast<State*>(slot));
   const auto [f, next] = evaluate(p, s, k);
-  s = next;
+  copy_state(next, s);
   return f;
 }
 } // namespace detail

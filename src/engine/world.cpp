@@ -422,8 +422,8 @@ void World::compute_wall_forces() {
 
 void World::update_wall_entries() {
   const std::size_t n = particles.size();
-  // A cohesive contact may hold beyond any fixed reach: every particle has an entry.
-  if (cohesive_ || reference_only_) {
+  // The reference path lists every particle at every wall (what the entries must reproduce).
+  if (reference_only_) {
     std::vector<std::uint32_t> every;
     for (auto& wc : wall_contacts_) {
       if (wc.all && wc.size() == n) continue;
@@ -450,7 +450,10 @@ void World::update_wall_entries() {
   if (current) return;
   // Lists from the positions of the last neighbour-list build: since then no particle has moved
   // more than half the skin, and no wall more than half the skin since these lists: a reach of
-  // one skin misses no contact.
+  // one skin misses no contact. A cohesive contact held apart (JKR, a Storakers bond) keeps its
+  // entry while it holds, listed or not (WallContacts::rebuild): cohesive laws need no more
+  // (every particle had an entry at every wall before: three times the wall work of a bonded die
+  // bed, for the same bits).
   const auto& x = x_at_build_.size() == n ? x_at_build_ : particles.x;
   wall_at_reach_ = walls;
   std::vector<std::uint32_t> within;

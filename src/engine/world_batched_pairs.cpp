@@ -73,7 +73,7 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
       const contact::Kinematics kin = kinematics_of(b, q, dt);
       State& s = *std::launder(reinterpret_cast<State*>(c.state[k]));
       const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q}, policy...);
-      s = next;
+      contact::copy_state(next, s);
       opened[q] = kin.overlap <= 0.0 && !contact::still_bonded(s);
       b.fn[q] = f.normal;
     }

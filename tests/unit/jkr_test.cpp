@@ -1,6 +1,7 @@
 // Hertz-Mindlin + JKR (EDEM form): Hertz at gamma = 0, the force at first touch, the stable-branch
 // pull-off 3 pi gamma R*, the separation state, the loop's work (physics/contact-laws.md M2 and
 // Appendix B.2/C.1).
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 
@@ -139,4 +140,37 @@ TEST(Jkr, EngineKeepsABondedPairBeyondContactUntilItBreaks) {
   }
   EXPECT_TRUE(held_apart);
   EXPECT_EQ(w.touching_pairs(), 0u);
+}
+
+// A bond to a wall holds beyond the neighbour skin: a bonded particle pulled further than the
+// walls' lists reach keeps its entry while the bond holds, and the bond breaks at the separation
+// distance as a pair's does.
+TEST(Jkr, EngineKeepsAParticleBondedToAWallBeyondTheSkin) {
+  auto p = params(1.5);
+  const double r = 5e-4, dc = Jkr::separation(p, r); // the wall: R* = R
+  engine::EngineSettings s{1e-7, {0.0, 0.0, 0.0}, 0.2 * -dc};
+  ASSERT_LT(s.skin, 0.5 * -dc); // the skin alone would lose the bond
+  engine::World w(s, 1, {contact::ContactModel{p, 0.0}}, {0});
+  engine::Wall floor;
+  floor.inward = {0.0, 0.0, 1.0};
+  floor.set_motion({}, 0.0);
+  w.add_wall(floor);
+  w.add_particle(1, {0.0, 0.0, r - 1e-7}, r, 2500.0, 0); // touching: the bond forms
+  w.step();
+  ASSERT_EQ(w.walls[0].contacts, 1u);
+  double largest_held_gap = 0.0;
+  for (int k = 0; k < 400000 && w.walls[0].contacts == 1u; ++k) {
+    w.particles.v[0] = {0.0, 0.0, 0.005}; // pulled away slowly
+    w.step();
+    const double gap = w.particles.x[0].z - r;
+    if (w.walls[0].contacts == 1u) {
+      largest_held_gap = std::max(largest_held_gap, gap);
+      if (gap > 0.0) {
+        EXPECT_GT(w.walls[0].force.z, 0.0); // the wall pulls the particle down
+      }
+    }
+  }
+  EXPECT_EQ(w.walls[0].contacts, 0u);
+  EXPECT_GT(largest_held_gap, -dc * 0.99); // held to the separation distance, past the skin
+  EXPECT_LT(largest_held_gap, -dc * 1.01 + 1e-9);
 }
