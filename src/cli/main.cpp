@@ -252,15 +252,20 @@ int main(int argc, char** argv) {
                  "walls {:.3f} s, integration and the rest {:.3f} s\n",
                  r.neighbour_seconds, r.pair_seconds, r.pair_ns_per_contact_step, r.wall_seconds,
                  rest);
+      fmt::print("  of the pairs: the candidates' scan {:.3f} s, the touching pairs {:.3f} s "
+                 "({:.2f} ns per pair contact-step)\n",
+                 r.candidate_scan_seconds, r.pair_seconds - r.candidate_scan_seconds,
+                 r.touching_ns_per_contact_step);
       fmt::print(
           "RESULT code=tamp N={} threads={} steps={} seconds={:.6g} psps={:.6g} Fpunch_N={:.8g} "
           "contacts={} zpunch={:.8g} ns_per_contact_step={:.6g} peak_bytes={} pairs={} "
           "rebuilds={} pair_ns_per_contact_step={:.6g} neighbour_s={:.6g} pair_s={:.6g} "
-          "wall_s={:.6g}\n",
+          "wall_s={:.6g} scan_s={:.6g} touching_ns_per_contact_step={:.6g}\n",
           r.particles, bench_opts.threads, bench_opts.timed_steps, r.seconds,
           r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z, r.ns_per_contact_step,
           r.peak_bytes, r.candidate_pairs, r.rebuilds, r.pair_ns_per_contact_step,
-          r.neighbour_seconds, r.pair_seconds, r.wall_seconds);
+          r.neighbour_seconds, r.pair_seconds, r.wall_seconds, r.candidate_scan_seconds,
+          r.touching_ns_per_contact_step);
       return 0;
     }
   } catch (const tamp::process::Stopped& e) {

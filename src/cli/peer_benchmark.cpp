@@ -186,6 +186,9 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   r.punch_z = world.walls[ip].point.z;
   r.ns_per_contact_step = 1e9 * secs / contact_steps;
   r.pair_ns_per_contact_step = 1e9 * stages.pairs / pair_contact_steps;
+  r.touching_ns_per_contact_step =
+      1e9 * (stages.pairs - stages.candidate_scan) / pair_contact_steps;
+  r.candidate_scan_seconds = stages.candidate_scan;
   r.neighbour_seconds = stages.neighbours;
   r.pair_seconds = stages.pairs;
   r.wall_seconds = stages.walls;

@@ -29,6 +29,10 @@ struct BenchResult {
   // The pair stage alone (kinematics of every candidate pair, the law, the sums per particle)
   // per particle-pair contact and step: the law's cost without the per-particle work.
   double pair_ns_per_contact_step = 0.0;
+  // The same without the scan of the candidate pairs (StageSeconds::candidate_scan): the touching
+  // pairs' own cost per contact-step, which does not depend on how many candidates do not touch.
+  double touching_ns_per_contact_step = 0.0;
+  double candidate_scan_seconds = 0.0;
   double neighbour_seconds = 0.0; // timed seconds in each stage (engine/stage_clock.hpp)
   double pair_seconds = 0.0;
   double wall_seconds = 0.0;

@@ -9,7 +9,12 @@ namespace tamp::engine {
 struct StageSeconds {
   double neighbours = 0.0; // cell search, candidate pairs, history carried over, re-ordering
   double pairs = 0.0;      // pair kinematics, the laws and the forces' sums per particle
-  double walls = 0.0;      // wall entries and forces, the clumps' sums
+  // Of `pairs`, on the batched path: the scan of every candidate pair for touching ones (their
+  // distances, the batch's positions and radii), the same for every law; the rest of `pairs` is
+  // the touching pairs' own work (their kinematics, the law, the sums), a law's cost per contact.
+  // Summed over the threads and divided by their number.
+  double candidate_scan = 0.0;
+  double walls = 0.0; // wall entries and forces, the clumps' sums
 };
 
 // Adds the time from its construction to its destruction to `seconds`, if `on`.
