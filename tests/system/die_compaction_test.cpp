@@ -132,8 +132,12 @@ TEST(DieCompactionEngine, StageClockCountsEachStageWithinTheWallTime) {
   EXPECT_GT(st.pairs, 0.0);
   EXPECT_GT(st.walls, 0.0);
   EXPECT_LE(st.neighbours + st.pairs + st.walls, wall);
+  // The candidates' scan is part of the pair stage (one law: the batched path).
+  EXPECT_GT(st.candidate_scan, 0.0);
+  EXPECT_LT(st.candidate_scan, st.pairs);
   r.world.time_stages(false);
   EXPECT_EQ(r.world.stage_seconds().pairs, 0.0);
+  EXPECT_EQ(r.world.stage_seconds().candidate_scan, 0.0);
   r.world.step();
   EXPECT_EQ(r.world.stage_seconds().pairs, 0.0);
 }
