@@ -59,6 +59,10 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     t.stage_seconds = world.stage_seconds();
     t.pair_ns_per_contact_step =
         pair_contact_steps > 0.0 ? 1e9 * t.stage_seconds.pairs / pair_contact_steps : 0.0;
+    t.touching_ns_per_contact_step =
+        pair_contact_steps > 0.0
+            ? 1e9 * (t.stage_seconds.pairs - t.stage_seconds.candidate_scan) / pair_contact_steps
+            : 0.0;
     out.stages.push_back(t);
   }
   out.particles = world.particles.size();

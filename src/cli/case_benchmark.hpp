@@ -17,6 +17,8 @@ struct StageTiming {
   double ns_per_contact_step = 0.0;
   // The pair stage alone per particle-pair contact and step (engine/stage_clock.hpp).
   double pair_ns_per_contact_step = 0.0;
+  // Without the candidates' scan: the touching pairs' own work per contact-step.
+  double touching_ns_per_contact_step = 0.0;
   engine::StageSeconds stage_seconds; // where the stage's time went
 };
 

@@ -214,12 +214,14 @@ int main(int argc, char** argv) {
         fmt::print("  {:<10} {:>9} {:>9.3f} {:>17.4g} {:>14.1f} {:>20.2f} {:>22.2f}\n", t.name,
                    t.steps, t.seconds, t.particle_steps_per_second, t.mean_contacts,
                    t.ns_per_contact_step, t.pair_ns_per_contact_step);
-      fmt::print("  {:<10} {:>12} {:>9} {:>9} {:>9}   (seconds)\n", "stage", "neighbours", "pairs",
-                 "walls", "the rest");
+      fmt::print("  {:<10} {:>12} {:>9} {:>9} {:>9} {:>9}   (seconds; scan: the pairs' scan of "
+                 "their candidates)\n",
+                 "stage", "neighbours", "pairs", "scan", "walls", "the rest");
       for (const auto& t : r.stages) {
         const auto& st = t.stage_seconds;
-        fmt::print("  {:<10} {:>12.3f} {:>9.3f} {:>9.3f} {:>9.3f}\n", t.name, st.neighbours,
-                   st.pairs, st.walls, t.seconds - st.neighbours - st.pairs - st.walls);
+        fmt::print("  {:<10} {:>12.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f}\n", t.name,
+                   st.neighbours, st.pairs, st.candidate_scan, st.walls,
+                   t.seconds - st.neighbours - st.pairs - st.walls);
       }
       fmt::print("  peak memory {:.1f} MiB, {:.0f} bytes per particle\n",
                  static_cast<double>(r.peak_bytes) / 1048576.0,
@@ -227,10 +229,10 @@ int main(int argc, char** argv) {
       for (const auto& t : r.stages)
         fmt::print("RESULT code=tamp case={} stage={} N={} threads={} steps={} seconds={:.6g} "
                    "psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} peak_bytes={} "
-                   "pair_ns_per_contact_step={:.6g}\n",
+                   "pair_ns_per_contact_step={:.6g} touching_ns_per_contact_step={:.6g}\n",
                    bench_case, t.name, r.particles, bench_opts.threads, t.steps, t.seconds,
                    t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step,
-                   r.peak_bytes, t.pair_ns_per_contact_step);
+                   r.peak_bytes, t.pair_ns_per_contact_step, t.touching_ns_per_contact_step);
       return 0;
     }
     if (*bench) {
