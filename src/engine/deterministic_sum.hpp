@@ -43,7 +43,7 @@ T deterministic_sum_over(const std::vector<std::uint32_t>& indices, std::size_t 
   }
   // Each block's run of entries summed in a register, as deterministic_sum does: adding into
   // partial[block] in memory instead chains every add through a store and a load, which made
-  // these sums a tenth of a cohesive bed's step (every particle has an entry there).
+  // these sums a tenth of a cohesive bed's step (when such a bed gave every particle an entry).
   std::vector<T> partial(blocks, T{});
   for (std::size_t k = 0; k < indices.size();) {
     const std::size_t block = indices[k] / kSumBlock;
