@@ -77,9 +77,14 @@ void ContactStore::keep_torques_of(const std::vector<std::uint8_t>& needs) {
 }
 
 void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
-  std::vector<PairIndex> renamed;
+  // Built in the next build's buffers (next_pairs, the spare history and touching flags), which
+  // are free until the rebuild() that follows a re-numbering: the re-ordering of the particles
+  // every few builds set the run's peak memory when it made fresh copies of the whole store
+  // (53 bytes a pair on top of it; now 8, the sort's order and the pairs' sources).
+  std::vector<PairIndex>& renamed = next_pairs;
+  renamed.clear();
+  reserve_with_headroom(renamed, pairs.size());
   std::vector<std::uint32_t> source; // index of each kept pair in the old list
-  renamed.reserve(pairs.size());
   source.reserve(pairs.size());
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     std::uint32_t a = new_of[pairs[k].i], b = new_of[pairs[k].j];
@@ -91,22 +96,27 @@ void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
     renamed.push_back({a, b});
     source.push_back(static_cast<std::uint32_t>(k));
   }
-  std::vector<std::uint32_t> order(renamed.size());
+  const std::size_t np = renamed.size();
+  std::vector<std::uint32_t> order(np);
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t x, std::uint32_t y) { return renamed[x] < renamed[y]; });
-  const std::size_t np = renamed.size();
-  std::vector<PairIndex> sorted_pairs(np);
-  std::vector<std::uint32_t> sorted_source(np);
-  std::vector<std::uint8_t> sorted_touching(np);
+  pairs.resize(np); // (no more than before: in place)
   for (std::size_t k = 0; k < np; ++k) {
-    sorted_pairs[k] = renamed[order[k]];
-    sorted_source[k] = source[order[k]];
-    sorted_touching[k] = touching[source[order[k]]];
+    pairs[k] = renamed[order[k]];
+    order[k] = source[order[k]]; // now the old index of the k-th pair
   }
-  pairs.swap(sorted_pairs);
-  state.permute(sorted_source);
-  touching.swap(sorted_touching);
+  renamed.clear();
+  reserve_with_headroom(spare_touching_, np);
+  spare_touching_.resize(np);
+  if (spare_state_.words() != state.words()) spare_state_ = LawStateArray(state.words());
+  spare_state_.assign(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    spare_touching_[k] = touching[order[k]];
+    spare_state_.copy_from(k, state, order[k]);
+  }
+  touching.swap(spare_touching_);
+  state.swap(spare_state_);
   // The per-step results and the CSR lists are rebuilt by the rebuild() that follows.
   forget_torques();
 }
