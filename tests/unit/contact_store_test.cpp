@@ -176,3 +176,29 @@ TEST(ContactStore, RenumberTurnsOnlyTheSpringOfAPairWhoseEndsSwap) {
   EXPECT_EQ(second.xi, (Vec3{-1.0, -2.0, -3.0})); // was (0,1)
   EXPECT_EQ(second.delta_max, 10.0);
 }
+
+TEST(ContactStore, RenumberDropsThePairsOfRemovedParticlesAndKeepsTheOthersTouchFlags) {
+  engine::ContactStore store;
+  store.state.set_words(4);
+  store.rebuild({{0, 1}, {0, 3}, {1, 2}, {2, 3}}, 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double v = static_cast<double>(k + 1);
+    contact::store_state(store.state[k], contact::Luding::State{{v, 0.0, 0.0}, 10 * v});
+  }
+  store.touching = {1, 0, 1, 1};
+  // Particle 1 is removed; 0 -> 2, 2 -> 0, 3 -> 1: (0,3) -> (1,2) swapped, (2,3) -> (0,1).
+  const std::uint32_t gone = engine::ContactStore::kRemoved;
+  store.renumber({2, gone, 0, 1});
+  ASSERT_EQ(store.size(), 2u);
+  EXPECT_EQ(store.pairs[0], (engine::PairIndex{0, 1}));
+  EXPECT_EQ(store.pairs[1], (engine::PairIndex{1, 2}));
+  EXPECT_EQ(store.touching, (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_EQ(contact::load_state<contact::Luding::State>(store.state[0]).delta_max, 40.0);
+  const auto swapped = contact::load_state<contact::Luding::State>(store.state[1]);
+  EXPECT_EQ(swapped.delta_max, 20.0);
+  EXPECT_EQ(swapped.xi, (Vec3{-2.0, 0.0, 0.0}));
+  // The next build carries the histories on from the re-numbered list.
+  store.rebuild({{0, 1}, {1, 2}}, 3);
+  EXPECT_EQ(contact::load_state<contact::Luding::State>(store.state[0]).delta_max, 40.0);
+  EXPECT_EQ(store.touching, (std::vector<std::uint8_t>{1, 0}));
+}
