@@ -5,6 +5,7 @@
 # then runs the codes alternately REPEATS times and prints a table.
 # Usage: bench/peers/run_peers.sh [N...]          (default N: 10000)
 # Env:   PEERS=path/to/shared/peers  WORK=bench_work  REPEATS=2  RANKS="1 2"  CODES="tamp liggghts lammps"
+#        STEPS=10000 (timed compaction steps; fewer for a large N, e.g. STEPS=2000 for 200000)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -13,6 +14,7 @@ WORK=${WORK:-$root/bench_work}
 REPEATS=${REPEATS:-2}
 RANKS=${RANKS:-"1 2"}
 CODES=${CODES:-"tamp liggghts lammps"}
+STEPS=${STEPS:-10000}
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(10000)
 
@@ -51,15 +53,15 @@ for rep in $(seq 1 "$REPEATS"); do
       for code in $CODES; do
         case $code in
           tamp)
-            line=$(OMP_PROC_BIND=true "$root/build/release/tamp" bench --pack "$WORK/pack/pack_$t" --threads "$np" | grep RESULT)
+            line=$(OMP_PROC_BIND=true "$root/build/release/tamp" bench --pack "$WORK/pack/pack_$t" --threads "$np" --steps "$STEPS" | grep RESULT)
             psps=$(sed -E 's/.*psps=([^ ]+).*/\1/' <<< "$line")
             mem=$(sed -E 's/.*peak_bytes=([^ ]+).*/\1/' <<< "$line")
             ;;
           liggghts | lammps)
-            line=$(RUNDIR="$WORK/runs" "$P/run_compaction.sh" "$code" "$WORK/pack/pack_$t" "$np" "${code}_${t}_np${np}_r${rep}" | grep '^RESULT' | tail -1)
+            line=$(RUNDIR="$WORK/runs" "$P/run_compaction.sh" "$code" "$WORK/pack/pack_$t" "$np" "${code}_${t}_np${np}_r${rep}" "$STEPS" | grep '^RESULT' | tail -1)
             log="$WORK/runs/log.${code}_${t}_np${np}_r${rep}"
             loop=$(grep "^Loop time" "$log" | tail -1 | awk '{print $4}')
-            psps=$(python3 -c "print($n * 10000 / $loop)")
+            psps=$(python3 -c "print($n * $STEPS / $loop)")
             mem=0
             ;;
         esac
