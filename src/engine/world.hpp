@@ -95,8 +95,13 @@ public:
   void time_stages(bool on) noexcept {
     time_stages_ = on;
     stage_seconds_ = {};
+    pair_ticks_ = scan_ticks_ = 0.0;
   }
-  const StageSeconds& stage_seconds() const noexcept { return stage_seconds_; }
+  StageSeconds stage_seconds() const noexcept {
+    StageSeconds s = stage_seconds_;
+    s.candidate_scan = pair_ticks_ > 0.0 ? s.pairs * scan_ticks_ / pair_ticks_ : 0.0;
+    return s;
+  }
 
   std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
@@ -178,6 +183,9 @@ private:
   std::size_t capped_ = 0;         // particles slowed to the velocity cap in the last step
   bool time_stages_ = false;
   StageSeconds stage_seconds_;
+  // The batched pair stage's calls and, per thread on average, their scans of the candidates, in
+  // stage_ticks(): the scan's share of the pair stage.
+  double pair_ticks_ = 0.0, scan_ticks_ = 0.0;
 };
 
 } // namespace tamp::engine

@@ -228,10 +228,10 @@ void World::compute_pair_forces_batched() {
   const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
   std::size_t touching = 0;
-  double worst = 0.0, scan_seconds = 0.0;
+  double worst = 0.0, scan_ticks = 0.0;
   const bool clock = time_stages_;
-#pragma omp parallel num_threads(threads) reduction(+ : touching, scan_seconds) \
-    reduction(max : worst)
+  const std::uint64_t call_start = clock ? stage_ticks() : 0;
+#pragma omp parallel num_threads(threads) reduction(+ : touching, scan_ticks) reduction(max : worst)
   {
     const auto t_count = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -280,9 +280,9 @@ void World::compute_pair_forces_batched() {
         }
         return n;
       };
-      const double scan_start = clock ? omp_get_wtime() : 0.0;
+      const std::uint64_t scan_start = clock ? stage_ticks() : 0;
       const std::size_t n = cohesive ? select(std::true_type{}) : select(std::false_type{});
-      if (clock) scan_seconds += omp_get_wtime() - scan_start;
+      if (clock) scan_ticks += static_cast<double>(stage_ticks() - scan_start);
       // The rest of the touching pairs' kinematics (and Hertz-Mindlin's springs).
       for (std::size_t q = 0; q < n; ++q) {
         const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
@@ -355,7 +355,10 @@ void World::compute_pair_forces_batched() {
   }
   touching_pairs_ = touching;
   max_overlap_ratio_ = worst;
-  if (clock) stage_seconds_.candidate_scan += scan_seconds / static_cast<double>(threads);
+  if (clock) {
+    pair_ticks_ += static_cast<double>(stage_ticks() - call_start);
+    scan_ticks_ += scan_ticks / static_cast<double>(threads);
+  }
 }
 
 } // namespace tamp::engine
