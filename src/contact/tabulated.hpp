@@ -124,11 +124,8 @@ evaluate(const Tabulated::Params& p, const Tabulated::State& s, const Kinematics
     const double ratio = (s.h_max - h) / hu_star;                     // h_u/h_u*
     if (ratio < 1.0) {
       const double c = std::sqrt(1.0 - ratio * ratio); // a/a0
-      // asin(c) - c sqrt(1 - c^2) in terms of the ratio itself: asin(c) = acos(ratio) and
-      // sqrt(1 - c^2) = ratio. Taken through c, a slightly unloaded contact (c near 1, where asin
-      // is ill-conditioned) lost the ratio's digits, and asin's slow path was a tenth of the
-      // tabulated law's die benchmark.
-      fn = 2.0 * s.f0 / M_PI * (std::acos(ratio) - c * ratio);
+      const double sq = std::sqrt(1.0 - c * c);        // = ratio
+      fn = 2.0 * s.f0 / M_PI * (std::asin(c) - c * sq);
       stiffness = 4.0 * s.f0 * c / (M_PI * hu_star); // dF/dh = (dF/dc)(dc/dh)
     } else {
       fn = 0.0, stiffness = 0.0; // open: the residual overlap h_max - h_u*
