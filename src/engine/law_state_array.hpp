@@ -45,14 +45,6 @@ public:
   void copy_from(std::size_t k, const LawStateArray& other, std::size_t from) noexcept {
     std::copy_n(other[from], words_, (*this)[k]);
   }
-  // Slot k takes the old slot order[k]; the others are dropped.
-  void permute(const std::vector<std::uint32_t>& order) {
-    LawStateArray out(words_);
-    out.assign(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) out.copy_from(k, *this, order[k]);
-    data_.swap(out.data_);
-  }
-
   void swap(LawStateArray& other) noexcept {
     std::swap(words_, other.words_);
     data_.swap(other.data_);
