@@ -368,7 +368,11 @@ def at_density(rows, d, key):
 
 def seed_004(st):
     """WC-Co granules: punch and radial pressures against D for three wall frictions."""
-    small = ["powder.count=200", "die.radius=\"2.8 mm\""] if st.reduced else []
+    # Reduced: the seed's own bed, pressed to 15 MPa instead of 40 (D = 0.36 at least). A smaller
+    # bed does not show the radial pressure's independence: with 200 or 400 granules (5 or 7
+    # across the die) it rose by 25 % from wall friction 0.2 to 0.4, over five fills each
+    # (docs/validation.md).
+    small = ['process[2].target_pressure="15 MPa"'] if st.reduced else []
     granule = 0.48  # the granules' own relative density: D = 0.48 x packing fraction
     frictions = [0.2, 0.4] if st.reduced else [0.2, 0.3, 0.4]
     runs = {}
@@ -387,11 +391,25 @@ def seed_004(st):
                       f"{p['lower_punch_pressure_Pa'] / p['upper_punch_pressure_Pa']:.3f}",
                       f"{granule * s['max_relative_density']:.3f}"])
     ratio = [runs[mu][2]["lower_punch_pressure_Pa"] / runs[mu][2]["upper_punch_pressure_Pa"] for mu in frictions]
-    radial = [runs[mu][2]["die_wall_pressure_Pa"] for mu in frictions]
     st.check("004: the lower punch carries less as the wall friction grows", ratio == sorted(ratio, reverse=True)
              and ratio[0] - ratio[-1] > 0.05, f"lower/upper at D = {d_ref}: {[round(x, 3) for x in ratio]}")
+    # The spread over the wall frictions (largest / smallest pressure at the same D), averaged over
+    # D = 0.31 ... 0.35: near D = 0.33 a pressure grows by a third per 0.01 in D, so one density
+    # alone would weigh a fill's last grains. Over three fills of the seed's bed the radial spread
+    # was 1.05-1.08 and the upper punch's 1.20-1.22.
+    window = [0.31, 0.32, 0.33, 0.34, 0.35]
+
+    def spread(key):
+        per_d = []
+        for d in window:
+            values = [at_density(runs[mu][1], d / granule, key) for mu in frictions]
+            per_d.append(max(values) / min(values))
+        return sum(per_d) / len(per_d)
+
+    radial, upper = spread("die_wall_pressure_Pa"), spread("upper_punch_pressure_Pa")
     st.check("004: the radial pressure is nearly independent of the wall friction (Fig. 11)",
-             max(radial) / min(radial) < 1.3, f"at D = {d_ref}: {[round(x / 1e6, 3) for x in radial]} MPa")
+             radial < 1.2 and radial < upper - 0.05,
+             f"largest/smallest over the wall frictions at D = 0.31-0.35: radial {radial:.3f}, upper punch {upper:.3f}")
     st.lines.append(f"Pressures where the loading passes D = {d_ref} (D = 0.48 x the granules' packing fraction):")
     st.lines.append("")
     st.table(["wall friction", "D at 0.1 MPa", "upper [MPa]", "lower [MPa]", "radial [MPa]", "lower/upper",
