@@ -3,8 +3,9 @@
 // evaluates several contacts per instruction (SSE2: 2, AVX2: 4, AVX-512: 8 doubles).
 //
 // Three kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
-// for every other law, which the engine then passes contact by contact to the law's own function
-// for its normal force; and the tangential springs, forces and torques of those laws.
+// for every other law, whose normal force the engine then takes from a batched normal part
+// (engine/normal_batch.hpp: Luding) or contact by contact from the law's own function; and the
+// tangential springs, forces and torques of those laws.
 // All three are written branch-free: every operation is the scalar path's
 // (World::compute_pair_forces, the laws' evaluate(), tangential_spring()), in the same order and
 // without contraction into fused multiply-adds, so a batch gives the scalar path's bits exactly
@@ -49,6 +50,9 @@ struct PairBatch {
   // In, for finish_tangential_batch: each contact's spring stiffness, damping and Coulomb limit
   // as its law set them (with fn, the law's normal force, and the spring in xi).
   alignas(64) double kt[kCapacity], ct[kCapacity], limit[kCapacity];
+  // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history value
+  // (Luding: the largest overlap).
+  alignas(64) double history[kCapacity];
 };
 
 // Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,

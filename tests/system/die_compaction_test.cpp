@@ -295,6 +295,16 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForEepa) {
       "tamp_fast_eepa.toml"));
 }
 
+// Luding's law in its batched normal part (engine/normal_batch.hpp), adhesive, with the branch's
+// damping and a constant cohesion, without rolling friction. (Release only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForLuding) {
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
+      "normal = \"luding\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
+      "luding = { k1 = \"10 kN/m\", k2_max = \"50 kN/m\", kc = \"2 kN/m\", phi_f = 0.05, "
+      "f0 = \"-1 uN\", damping = \"branch\" }",
+      "tamp_fast_luding.toml"));
+}
+
 // Storakers' law with bonds (yield at E/100): the similarity branch, the elastic unloading and the
 // bonds, whose springs are dropped (finish_tangential_batch's drop_soft_springs). (Release only.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForStorakers) {
