@@ -42,11 +42,12 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
   const std::size_t n = x.size();
   if (n < 2) return;
   Vec3 lo = x[0], hi = x[0];
-  double r_max = 0.0;
+  double r_max = 0.0, r_min = r[0];
   for (std::size_t i = 0; i < n; ++i) {
     lo = {std::min(lo.x, x[i].x), std::min(lo.y, x[i].y), std::min(lo.z, x[i].z)};
     hi = {std::max(hi.x, x[i].x), std::max(hi.y, x[i].y), std::max(hi.z, x[i].z)};
     r_max = std::max(r_max, r[i]);
+    r_min = std::min(r_min, r[i]);
   }
   const bool wrap = periodic.on();
   if (wrap) lo.x = periodic.x0, lo.y = periodic.y0;
@@ -55,7 +56,18 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
     if (period > 0) return std::max(1L, static_cast<long>(period / c));
     return static_cast<long>(span / c) + 1;
   };
-  double cell = 2.0 * r_max + skin;
+  // Cells of the largest reach, 2 r_max + skin, for equal spheres: each particle searches its own
+  // and the 26 around it. In a wide size distribution most particles are small, and such cells
+  // would hold many times the candidates a small sphere can reach: where the smallest reach is at
+  // most half the largest, the edge is half the largest reach, and each particle searches the
+  // cells within its own reach r_i + r_max + skin, skipping those wholly beyond it. The pairs, and
+  // so their order, are the same. (Seed 002's PSD 10, 3,255 particles: 2.4 ms a search against
+  // 5.0; a third of the reach gave 3.1 ms, its stencil's rows costing more than the candidates
+  // they saved.)
+  const double largest_reach = 2.0 * r_max + skin;
+  const long subdivisions =
+      std::clamp(static_cast<long>(largest_reach / (2.0 * r_min + skin)), 1L, 2L);
+  double cell = largest_reach / static_cast<double>(subdivisions);
   auto dims = [&](double c) {
     return std::array<long, 3>{cells(hi.x - lo.x, c, periodic.lx),
                                cells(hi.y - lo.y, c, periodic.ly), cells(hi.z - lo.z, c, 0.0)};
@@ -73,6 +85,9 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
   const double ex = wrap ? periodic.lx / static_cast<double>(nx) : cell;
   const double ey = wrap ? periodic.ly / static_cast<double>(ny) : cell;
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
+  // (a product for the quotient in the loops below: it may round the other way only within a few
+  // units in the last place of a cell's face, far inside the reach's margin of 1e-9)
+  const double per_ex = 1.0 / ex;
   cx_.resize(n), cy_.resize(n), cz_.resize(n), members_.resize(n);
   cell_start_.assign(ncell + 1, 0);
   auto flat = [&](std::size_t i) {
@@ -111,20 +126,61 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       js.clear();
-      for (long dz = -1; dz <= 1; ++dz) {
+      // How many cells each way i can reach, and (cells finer than the largest reach) the
+      // distance from i to the cells `steps` away along an axis whose edge is `e`, `u` being i's
+      // place in its own cell: cells at or beyond the reach, by a margin above round-off, hold no
+      // partner.
+      const double reach = r[i] + r_max + skin;
+      const double reach2 = reach * reach * (1.0 + 1e-9);
+      const auto span = [&](double e) { // ceil(reach / e), without a libm call
+        const auto cells_within = static_cast<long>(reach / e);
+        return static_cast<double>(cells_within) * e < reach ? cells_within + 1 : cells_within;
+      };
+      const long sx = span(ex), sy = span(ey), sz = span(cell);
+      const double ux = x[i].x - lo.x - static_cast<double>(cx_[i]) * ex;
+      const double uy = x[i].y - lo.y - static_cast<double>(cy_[i]) * ey;
+      const double uz = x[i].z - lo.z - static_cast<double>(cz_[i]) * cell;
+      const auto gap2 = [](long steps, double e, double u) {
+        const double g = steps > 0   ? static_cast<double>(steps) * e - u
+                         : steps < 0 ? u + static_cast<double>(-steps - 1) * e
+                                     : 0.0;
+        return g > 0.0 ? g * g : 0.0;
+      };
+      const auto check = [&](std::uint32_t first, std::uint32_t last) {
+        for (std::uint32_t k = first; k < last; ++k) {
+          const std::uint32_t j = members_[k];
+          if (j > i && near(x[i], x[j], r[i] + r[j] + skin, periodic)) js.push_back(j);
+        }
+      };
+      for (long dz = -sz; dz <= sz; ++dz) {
         const long z = neighbour(cz_[i], dz, nz, false);
-        if (z < 0) continue;
-        for (long dy = -1; dy <= 1; ++dy) {
+        const double gz = subdivisions > 1 ? gap2(dz, cell, uz) : 0.0;
+        if (z < 0 || gz >= reach2) continue;
+        for (long dy = -sy; dy <= sy; ++dy) {
           const long y = neighbour(cy_[i], dy, ny, true);
-          if (y < 0) continue;
-          for (long dx = -1; dx <= 1; ++dx) {
-            const long xx = neighbour(cx_[i], dx, nx, true);
-            if (xx < 0) continue;
-            const auto c = static_cast<std::size_t>((z * ny + y) * nx + xx);
-            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-              const std::uint32_t j = members_[k];
-              if (j > i && near(x[i], x[j], r[i] + r[j] + skin, periodic)) js.push_back(j);
+          const double gzy = subdivisions > 1 ? gz + gap2(dy, ey, uy) : 0.0;
+          if (y < 0 || gzy >= reach2) continue;
+          const long row = (z * ny + y) * nx;
+          if (!wrap) {
+            // The row's cells within reach are neighbours in memory too: their members are one
+            // run (a loop per cell cost more than its few members did).
+            long first = std::max(0L, cx_[i] - sx), last = std::min(nx - 1, cx_[i] + sx);
+            if (subdivisions > 1) {
+              const double half = std::sqrt(reach2 - gzy); // of the row's reach along x
+              // (truncation for floor, without a libm call: below zero both give `first` 0)
+              first = std::max(first, static_cast<long>((x[i].x - lo.x - half) * per_ex));
+              last = std::min(last, static_cast<long>((x[i].x - lo.x + half) * per_ex));
             }
+            if (first <= last)
+              check(cell_start_[static_cast<std::size_t>(row + first)],
+                    cell_start_[static_cast<std::size_t>(row + last + 1)]);
+            continue;
+          }
+          for (long dx = -sx; dx <= sx; ++dx) {
+            const long xx = neighbour(cx_[i], dx, nx, true);
+            if (xx < 0 || (subdivisions > 1 && gzy + gap2(dx, ex, ux) >= reach2)) continue;
+            const auto c = static_cast<std::size_t>(row + xx);
+            check(cell_start_[c], cell_start_[c + 1]);
           }
         }
       }

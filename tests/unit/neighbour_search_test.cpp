@@ -76,29 +76,32 @@ TEST(NeighbourSearch, PairsAreCanonicalAndSorted) {
 
 TEST(NeighbourSearch, PeriodicCellsEqualBruteForceAcrossTheSides) {
   // Boxes of 2.5 to 20 largest diameters across: with fewer than three cells a side meets the
-  // same neighbouring cell twice, which must not double a pair.
-  for (const double width : {1e-3, 2e-3, 8e-3}) {
-    const engine::PeriodicXY periodic{-0.5 * width, -0.5 * width, width, 0.75 * width};
-    Cloud c = random_cloud(1200, 2.0, 5, width);
-    for (auto& x : c.x) {
-      x = {x.x - 0.5 * width, 0.75 * x.y - 0.5 * width, x.z};
-      x = periodic.wrapped(x);
+  // same neighbouring cell twice, which must not double a pair. Size ratio 7: cells half of
+  // the largest reach, each particle searching as far as its own (down to a box of less than one
+  // largest diameter, where a stencil meets a cell several times).
+  for (const double ratio : {2.0, 7.0})
+    for (const double width : {1e-3, 2e-3, 8e-3}) {
+      const engine::PeriodicXY periodic{-0.5 * width, -0.5 * width, width, 0.75 * width};
+      Cloud c = random_cloud(1200, ratio, 5, width);
+      for (auto& x : c.x) {
+        x = {x.x - 0.5 * width, 0.75 * x.y - 0.5 * width, x.z};
+        x = periodic.wrapped(x);
+      }
+      const double skin = 2e-5;
+      const auto cells = engine::find_pairs_cells(c.x, c.r, skin, periodic);
+      const auto brute = engine::find_pairs_brute_force(c.x, c.r, skin, periodic);
+      std::size_t across = 0;
+      for (const auto& p : brute)
+        across += std::abs(c.x[p.j].x - c.x[p.i].x) > 0.5 * width ||
+                  std::abs(c.x[p.j].y - c.x[p.i].y) > 0.375 * width;
+      EXPECT_GT(across, 0u) << width;
+      EXPECT_EQ(cells, brute) << "size ratio " << ratio << ", box " << width;
+      // Without the periodic sides, the pairs across them are gone (in a box wide enough that no
+      // pair is within reach both directly and through an image).
+      if (width > 4 * (2e-4 * ratio + skin)) {
+        EXPECT_EQ(engine::find_pairs_brute_force(c.x, c.r, skin).size(), brute.size() - across);
+      }
     }
-    const double skin = 2e-5;
-    const auto cells = engine::find_pairs_cells(c.x, c.r, skin, periodic);
-    const auto brute = engine::find_pairs_brute_force(c.x, c.r, skin, periodic);
-    std::size_t across = 0;
-    for (const auto& p : brute)
-      across += std::abs(c.x[p.j].x - c.x[p.i].x) > 0.5 * width ||
-                std::abs(c.x[p.j].y - c.x[p.i].y) > 0.375 * width;
-    EXPECT_GT(across, 0u) << width;
-    EXPECT_EQ(cells, brute) << "box " << width;
-    // Without the periodic sides, the pairs across them are gone (in a box wide enough that no
-    // pair is within reach both directly and through an image).
-    if (width > 4 * (4e-4 + skin)) {
-      EXPECT_EQ(engine::find_pairs_brute_force(c.x, c.r, skin).size(), brute.size() - across);
-    }
-  }
 }
 
 TEST(NeighbourSearch, NearestImageAndWrapping) {
