@@ -35,6 +35,7 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     t.name = spec.name;
     double contact_steps = 0.0, pair_contact_steps = 0.0;
     world.time_stages(true);
+    const std::int64_t rebuilds_before = world.rebuilds();
     const auto t0 = std::chrono::steady_clock::now();
     while (!stage->done(ctx)) {
       world.step();
@@ -49,6 +50,7 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
         ctx.min_bed_height = std::min(ctx.min_bed_height, upper.point.z - lower.point.z);
     }
     t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t.rebuilds = static_cast<long>(world.rebuilds() - rebuilds_before);
     if (spec.name == "press" || spec.name == "hold")
       ctx.loaded_compact_radius = analysis::compact_radius(world.particles);
     const double particle_steps =

@@ -11,6 +11,7 @@ namespace tamp::cli {
 struct StageTiming {
   std::string name;
   long steps = 0;
+  long rebuilds = 0; // neighbour-list builds
   double seconds = 0.0;
   double particle_steps_per_second = 0.0;
   double mean_contacts = 0.0; // touching particle pairs plus wall contacts, per step

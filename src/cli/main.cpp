@@ -227,11 +227,12 @@ int main(int argc, char** argv) {
                  static_cast<double>(r.peak_bytes) / 1048576.0,
                  static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
       for (const auto& t : r.stages)
-        fmt::print("RESULT code=tamp case={} stage={} N={} threads={} steps={} seconds={:.6g} "
-                   "psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} peak_bytes={} "
-                   "pair_ns_per_contact_step={:.6g} touching_ns_per_contact_step={:.6g}\n",
-                   bench_case, t.name, r.particles, bench_opts.threads, t.steps, t.seconds,
-                   t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step,
+        fmt::print("RESULT code=tamp case={} stage={} N={} threads={} steps={} rebuilds={} "
+                   "seconds={:.6g} psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} "
+                   "peak_bytes={} pair_ns_per_contact_step={:.6g} "
+                   "touching_ns_per_contact_step={:.6g}\n",
+                   bench_case, t.name, r.particles, bench_opts.threads, t.steps, t.rebuilds,
+                   t.seconds, t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step,
                    r.peak_bytes, t.pair_ns_per_contact_step, t.touching_ns_per_contact_step);
       return 0;
     }
