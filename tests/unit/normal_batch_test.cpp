@@ -1,20 +1,17 @@
 // The batched normal parts (engine/normal_batch.hpp) against the laws' own evaluate(): for random
 // contacts on every branch of a law, every output must have the law's bits.
-#include <cstring>
 #include <gtest/gtest.h>
 
 #include "contact/luding.hpp"
 #include "core/rng.hpp"
 #include "engine/normal_batch.hpp"
+#include "support/same_bits.hpp"
 
 using namespace tamp;
 using contact::Luding;
+using test::same_bits;
 
 namespace {
-
-bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
 
 // What the law passes to its spring: the engine's batch takes these (world_batched_pairs.cpp).
 struct SpringInputs {

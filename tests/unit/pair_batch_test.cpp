@@ -1,7 +1,6 @@
 // The batched Hertz-Mindlin kernel against the law's own function: for random contacts (sticking,
 // sliding, fresh and rotated springs, approaching and separating), both Coulomb limits and the
 // tensile clip, every output must have the scalar path's bits.
-#include <cstring>
 #include <gtest/gtest.h>
 
 #include "contact/effective.hpp"
@@ -9,15 +8,13 @@
 #include "contact/rolling/constant_torque.hpp"
 #include "core/rng.hpp"
 #include "engine/pair_batch.hpp"
+#include "support/same_bits.hpp"
 
 using namespace tamp;
 using contact::HertzMindlin;
+using test::same_bits;
 
 namespace {
-
-bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
 
 struct Contact {
   Vec3 d, vi, vj, wi, wj, xi;
