@@ -42,9 +42,9 @@ struct PeriodicXY {
 // Linked cells over the particles' bounding box (in x and y the box, when periodic: positions must
 // be wrapped into it), of edge 2 r_max + skin, or half of it for a wide size distribution, where
 // each particle searches the cells within its own reach r_i + r_max + skin. The result is sorted
-// by (i, j), whatever the thread count. The search keeps its cells and per-thread
-// lists from one call to the next, and writes into the caller's vector: once they have reached
-// their size, a search allocates nothing.
+// by (i, j), whatever the thread count. The search keeps its cells and per-thread lists from one
+// call to the next, and writes into the caller's vector: once they have reached their size, a
+// search allocates nothing.
 class CellSearch {
 public:
   void find(const std::vector<Vec3>& x, const std::vector<double>& r, double skin,

@@ -2,11 +2,12 @@
 // The normal parts of the laws other than Hertz-Mindlin for a whole batch at once: what a law's
 // evaluate() computes before its tangential spring (the normal force, and the spring's stiffness,
 // damping and Coulomb limit), for contacts 0 .. batch.size-1 after compute_batch_kinematics().
-// The contact-by-contact call of the law (world_batched_pairs.cpp) cannot be vectorised: its
-// branches on the loading branch are taken at random, and a call per contact keeps the compiler
-// from evaluating two or more contacts per instruction. Written branch-free, operation by
-// operation as the law's evaluate(), without contraction into fused multiply-adds, so the bits are
-// the law's own (tests/unit/normal_batch_test.cpp, and the die's fast-path tests).
+// The contact-by-contact call of the law (world_batched_pairs.cpp) cannot be vectorised: the law
+// branches on which part of its curve a contact is on, at random from one contact to the next,
+// and a call per contact keeps the compiler from evaluating several contacts per instruction.
+// Written branch-free, operation by operation as the law's evaluate(), without contraction into
+// fused multiply-adds, so the bits are the law's own (tests/unit/normal_batch_test.cpp, and the
+// die's fast-path tests).
 #include "contact/luding.hpp"
 #include "engine/pair_batch.hpp"
 
