@@ -11,6 +11,7 @@
 //   unloading   F = (4/3) E* sqrt(R) d~^(3/2), d~ = delta - (delta_max - delta_el),
 //               delta_el = R (3 F_max/(4 E* R^2))^(2/3)                                 (eq. 42)
 //   bonding     F = -pi R^2 s0 e(d~/R), s0 = c_b p0 for d~ < 0                    (eqs. 41, 43)
+//               (or pi a_max^2 in place of pi R^2: `bond_area`)
 // References: B. Storakers, S. Biwa, P.-L. Larsson, "Similarity analysis of inelastic contact",
 // Int. J. Solids Struct. 34 (1997) 3061; seed 001, Int. J. Pharm. 418 (2011) 273.
 //
@@ -19,9 +20,10 @@
 // (2 alpha + 1)/(alpha - 1) and the delta_el exponent 2/3 (the printed ones break continuity);
 // the bond function e(.) (`bond_function`: universal binding -(x/x_c) exp(1 + x/x_c), peak 1 at
 // x = -x_c, or exponential exp(x/x_c)); p0 (`bond_pressure`: the loading branch's own pressure at
-// delta_max, or the literal history maximum); the bond breaks at d~ < -cutoff x_c R. Damping from
-// the restitution and a Mindlin friction spring are DEM additions (the seed's FE law has neither:
-// restitution = 1 and friction = 0 recover it).
+// delta_max, or the literal history maximum); the bond's area (`bond_area`: pi R^2 as printed, or
+// the contact area pi a_max^2 reached at delta_max); the bond breaks at d~ < -cutoff x_c R. Damping
+// from the restitution and a Mindlin friction spring are DEM additions (the seed's FE law has
+// neither: restitution = 1 and friction = 0 recover it).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -38,6 +40,11 @@ enum class BondFunction { universal, exponential };
 // branch: the mean contact pressure of the loading branch at delta_max (rises with compaction);
 // history_max: the largest pressure ever reached (frozen at the Hertz peak just below delta_e).
 enum class BondPressure { branch, history_max };
+// The area the bond strength acts on, A in F = -A s0 e(d~/R): effective_radius is eq. 43 as
+// printed, A = pi R^2, the same for every contact; contact is A = pi a_max^2, the contact area
+// reached at delta_max (the paper's "bonding forces form ... as a function of contact area"), so a
+// bond is as strong as its contact was pressed (pi a^2 p0 = F_max on the similarity branch).
+enum class BondArea { effective_radius, contact };
 
 // Storakers' fitted similarity coefficients of seed 001 (below its eq. 39).
 struct SimilarityCoefficients {
@@ -75,6 +82,7 @@ struct Storakers {
     double bond_cutoff = 8.0;        // the bond breaks at d~/R < -cutoff x_c [-]
     BondFunction bond_function = BondFunction::universal;
     BondPressure bond_pressure = BondPressure::branch;
+    BondArea bond_area = BondArea::effective_radius;
     double beta = 0.0, friction = 0.0;
     CoulombLimit coulomb_limit = CoulombLimit::total;
 
@@ -112,8 +120,9 @@ struct Storakers {
   static double critical_dt(const Params& p, double m_eff, double r_eff, double overlap) noexcept {
     const double hertz = 2.0 * std::sqrt(m_eff / (2.0 * p.e_eff * std::sqrt(r_eff * overlap)));
     if (p.bond_ratio <= 0.0) return hertz;
-    const double s0 = p.bond_ratio * loading(p, r_eff, overlap).pressure;
-    const double k_bond = M_PI * r_eff * s0 * max_bond_slope(p);
+    const auto l = loading(p, r_eff, overlap);
+    const double k_bond =
+        bond_area_over_r(p, r_eff, l.radius) * (p.bond_ratio * l.pressure) * max_bond_slope(p);
     return std::min(hertz, 2.0 * std::sqrt(m_eff / k_bond));
   }
 
@@ -136,6 +145,12 @@ struct Storakers {
     const double f = M_PI * r * r * p.sim_prefactor * std::pow(d / r, m);
     const double a2 = 2.0 * p.c2 * r * d;
     return {f, m * f / d, f / (M_PI * a2), std::sqrt(a2)};
+  }
+
+  // A/R of the bond force -A s0 e(d~/R) (BondArea), a_max the contact radius reached at
+  // delta_max; as a ratio, so that the force (A/R) R s0 e and its slope (A/R) s0 e' share it.
+  static double bond_area_over_r(const Params& p, double r, double a_max) noexcept {
+    return p.bond_area == BondArea::effective_radius ? M_PI * r : M_PI * a_max * a_max / r;
   }
 
   // The bond function e(x) of seed 001 eq. 43 (x = d~/R < 0), >= 0.
@@ -182,12 +197,18 @@ evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics
     } else { // the tensile bond, while it holds
       const double x = shifted / r;
       if (s.bonded != 0.0 && x < -p.bond_cutoff * p.bond_length) next.bonded = 0.0; // broken
+      // The bond's strength A s0 (A of BondArea; the contact area is that of the virgin loading
+      // at delta_max, recomputed only here, where a contact is in tension).
+      const double a_max =
+          p.bond_area == BondArea::contact ? Storakers::loading(p, r, s.delta_max).radius : 0.0;
+      const double area_over_r =
+          next.bonded != 0.0 ? Storakers::bond_area_over_r(p, r, a_max) : 0.0;
       const double s0 = p.bond_ratio * s.p0;
-      fe = next.bonded != 0.0 ? -M_PI * r * r * s0 * Storakers::bond_shape(p, x) : 0.0;
-      // The bond's stiffness |dF/d(delta)| = pi R s0 |e'| gives it the damping of the other
+      fe = -area_over_r * r * s0 * Storakers::bond_shape(p, x);
+      // The bond's stiffness |dF/d(delta)| = (A/R) s0 |e'| gives it the damping of the other
       // branches (a DEM addition: seed 001's quasi-static law has none) and counts in a punch's
       // summed stiffness; undamped, a stiff bond rings without end.
-      stiffness = next.bonded != 0.0 ? std::abs(M_PI * r * s0 * Storakers::bond_slope(p, x)) : 0.0;
+      stiffness = std::abs(area_over_r * s0 * Storakers::bond_slope(p, x));
       radius = 0.0;
     }
   }

@@ -895,6 +895,11 @@ private:
                                       {{"branch", contact::BondPressure::branch},
                                        {"history_max", contact::BondPressure::history_max}})
             .value_or(p.bond_pressure);
+    p.bond_area =
+        choice<contact::BondArea>(L, "bond_area",
+                                  {{"effective_radius", contact::BondArea::effective_radius},
+                                   {"contact", contact::BondArea::contact}})
+            .value_or(p.bond_area);
     const Material& a = model_.materials[cp.a];
     const Material& b = model_.materials[cp.b];
     const auto sa = material_property(a, a.yield_stress, "yield_stress", cp, "47.5 MPa");
@@ -1886,12 +1891,13 @@ std::string describe_law(const contact::Law& law) {
       return fmt::format(
           "tangential = \"mindlin\"\nstorakers = {{ hardening_exponent = {:g}, "
           "bond_strength_ratio = {:g}, bond_length = {:g}, bond_cutoff = {:g}, bond_function = "
-          "\"{}\", bond_pressure = \"{}\" }}\n# derived: E* = {:.6g} Pa, reference stress = "
-          "{:.6g} Pa, c^2 = {:.6g}, delta_e/R* = {:.6g}, |beta| = {:.6g}\n\n",
+          "\"{}\", bond_pressure = \"{}\", bond_area = \"{}\" }}\n# derived: E* = {:.6g} Pa, "
+          "reference stress = {:.6g} Pa, c^2 = {:.6g}, delta_e/R* = {:.6g}, |beta| = {:.6g}\n\n",
           p.alpha, p.bond_ratio, p.bond_length, p.bond_cutoff,
           p.bond_function == contact::BondFunction::universal ? "universal" : "exponential",
-          p.bond_pressure == contact::BondPressure::branch ? "branch" : "history_max", p.e_eff,
-          p.sigma_ref, p.c2, p.delta_e_ratio, p.beta);
+          p.bond_pressure == contact::BondPressure::branch ? "branch" : "history_max",
+          p.bond_area == contact::BondArea::effective_radius ? "effective_radius" : "contact",
+          p.e_eff, p.sigma_ref, p.c2, p.delta_e_ratio, p.beta);
     }
     std::string operator()(const contact::Tabulated::Params& p) const {
       return fmt::format(

@@ -132,6 +132,42 @@ TEST(Storakers, BondPullOffIsPiRSquaredTimesStrength) {
   EXPECT_NEAR(pull[1] / pull[0], p0[1] / p0[0], 1e-6);
 }
 
+// bond_area = "contact": the bond acts on the contact area pi a_max^2 reached at delta_max, so its
+// pull-off is c_b pi a^2 p0 = c_b F_max on the similarity branch (p0 = F/(pi a^2)) and grows with
+// the compaction in proportion to the force, not to the slowly rising pressure.
+TEST(Storakers, ContactAreaBondPullsCbTimesTheLoadingForce) {
+  const double cb = 0.05;
+  auto p = params(10.0, cb);
+  p.bond_area = contact::BondArea::contact;
+  double pull[2], fmax[2];
+  int i = 0;
+  for (const double d : {6e-6, 10e-6}) {
+    const auto s = press(p, d);
+    double f_min = 0.0;
+    test::drive(
+        p, s, {d - s.delta_el - 0.05 * kR}, 1e-5 * kR, kin(d),
+        [&](double, double f, const auto&) { f_min = std::min(f_min, f); }, true);
+    pull[i] = -f_min, fmax[i] = s.force_max;
+    EXPECT_NEAR(-f_min, cb * s.force_max, 1e-6 * cb * s.force_max) << d;
+    const double a2 = 2.0 * p.c2 * kR * d;
+    EXPECT_NEAR(-f_min, M_PI * a2 * cb * s.p0, 1e-6 * (-f_min)) << d;
+    ++i;
+  }
+  EXPECT_NEAR(pull[1] / pull[0], fmax[1] / fmax[0], 1e-6);
+  EXPECT_GT(pull[1] / pull[0], 1.6); // the force grows about as d^1.05; p0 only as d^0.05
+  // The reported stiffness is still the slope |dF/d(delta)| of the bond.
+  const auto s = press(p, 6e-6);
+  const double x = 6e-6 - s.delta_el - 0.3 * p.bond_length * kR, h = 1e-6 * p.bond_length * kR;
+  const double slope = (contact::evaluate(p, s, kin(x + h)).first.normal -
+                        contact::evaluate(p, s, kin(x - h)).first.normal) /
+                       (2.0 * h);
+  const double k = contact::evaluate(p, s, kin(x)).first.stiffness;
+  EXPECT_NEAR(k, std::abs(slope), 1e-5 * k);
+  // ... and the time step still bounds it: critical_dt at 0.1 R* uses that contact's area.
+  EXPECT_GT(Storakers::critical_dt(p, kM, kR, 0.1 * kR),
+            Storakers::critical_dt(params(10.0, cb), kM, kR, 0.1 * kR));
+}
+
 TEST(Storakers, BondBreaksBeyondItsCutoffAndIsContinuousAtZero) {
   const auto p = params(10.0, 0.05);
   const double d = 6e-6;
