@@ -35,13 +35,17 @@ class Study:
         self.tamp, self.out, self.reduced = tamp, out, reduced
         self.checks, self.lines = [], []
 
-    def tamp_run(self, case, name, sets):
-        """tamp run of case into OUT/name with the --set overrides; returns the output folder."""
+    def tamp_run(self, case, name, sets, failed_points_ok=False):
+        """tamp run of case into OUT/name with the --set overrides; returns the output folder.
+        failed_points_ok: a sweep whose failed points are marked in its sweep.csv (exit status 3)
+        is a result too."""
         out = self.out / name
         cmd = [self.tamp, "run", str(HERE / case), "--force", "--quiet", "--output", str(out)]
         for s in sets:
             cmd += ["--set", s]
         r = subprocess.run(cmd, capture_output=True, text=True)
+        if failed_points_ok and r.returncode == 3 and (out / "sweep.csv").exists():
+            return out
         if r.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{r.stderr}")
         return out
@@ -433,10 +437,17 @@ def seed_004(st):
 
 # ------------------------------------------------------------------------------------------------
 def sweep(st, case, name, sets=()):
-    """Runs a case with a [sweep] into OUT/name; returns the rows of its sweep.csv."""
-    out = st.tamp_run(case, name, sets)
+    """Runs a case with a [sweep] into OUT/name; returns the rows of its sweep.csv of the points
+    that finished, and notes each failed point (its message) in the report."""
+    out = st.tamp_run(case, name, sets, failed_points_ok=True)
     with (out / "sweep.csv").open() as f:
-        return list(csv.DictReader(f)), out
+        rows = list(csv.DictReader(f))
+    for k, r in enumerate(rows):
+        if r["status"] != "ok":
+            why = (out / f"point_{k:02}" / "point_failed.txt").read_text().strip()
+            st.lines.append(f"- {name}: the point {next(iter(r.values()))} failed: {why}")
+            print(f"note: {name}: point {k} failed: {why}")
+    return [r for r in rows if r["status"] == "ok"], out
 
 
 def seed_001(st):

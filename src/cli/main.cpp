@@ -28,7 +28,13 @@ int sweep_command(const tamp::io::Model& model, const tamp::process::RunOptions&
   const std::string dir = opts.out_dir.empty() ? model.output.dir : opts.out_dir;
   fmt::print("tamp {}: sweep of process[{}].{} over {} points\n", tamp::kVersion, sw.stage, sw.key,
              points.size());
+  std::size_t failed = 0;
   for (const auto& p : points) {
+    if (!p.failure.empty()) {
+      fmt::print("  {:.4g}: FAILED: {}\n", p.value, p.failure);
+      ++failed;
+      continue;
+    }
     fmt::print("  {:.4g}: peak punch pressure {:.4g} Pa, max relative density {:.4f}", p.value,
                p.peak_pressure, p.max_relative_density);
     for (const auto& [name, v] : p.results)
@@ -40,7 +46,13 @@ int sweep_command(const tamp::io::Model& model, const tamp::process::RunOptions&
              std::filesystem::exists(std::filesystem::path(dir) / "flow_function.csv")
                  ? ", flow_function.csv"
                  : "");
-  return 0;
+  if (failed == 0) return 0;
+  std::fflush(stdout); // the table first, then the error under it
+  fmt::print(stderr,
+             "error: {} of {} sweep points failed (their messages are in point_NN/"
+             "point_failed.txt; sweep.csv marks them \"failed\"); the others finished\n",
+             failed, points.size());
+  return kRunError;
 }
 
 int run_command(const std::string& case_path, const std::vector<std::string>& overrides,

@@ -1,5 +1,6 @@
 #include "process/sweep.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -72,28 +73,39 @@ double result(const SweepPoint& p, const std::string& suffix, bool& found) {
   return 0.0;
 }
 
+// The columns come from the first finished point (every finished point has the same stages); a
+// failed point's row has its value, empty cells and status "failed".
 void write_tables(const fs::path& dir, const io::Model& model,
                   const std::vector<SweepPoint>& points) {
   const io::Sweep& sw = *model.sweep;
+  const auto finished = std::find_if(points.begin(), points.end(),
+                                     [](const SweepPoint& p) { return p.failure.empty(); });
+  const std::size_t columns = finished == points.end() ? 0 : finished->results.size();
   {
     auto out = fmt::output_file((dir / "sweep.csv").string());
-    out.print("process[{}].{}_{},peak_punch_pressure_Pa,max_relative_density", sw.stage, sw.key,
-              unit_of(sw.key));
-    for (const auto& [name, v] : points.front().results) out.print(",{}", name);
+    out.print("process[{}].{}_{},status,peak_punch_pressure_Pa,max_relative_density", sw.stage,
+              sw.key, unit_of(sw.key));
+    if (finished != points.end())
+      for (const auto& [name, v] : finished->results) out.print(",{}", name);
     out.print("\n");
     for (const auto& p : points) {
-      out.print("{:.9g},{:.9g},{:.9g}", p.value, p.peak_pressure, p.max_relative_density);
+      if (!p.failure.empty()) {
+        out.print("{:.9g},failed,,{}\n", p.value, std::string(columns, ','));
+        continue;
+      }
+      out.print("{:.9g},ok,{:.9g},{:.9g}", p.value, p.peak_pressure, p.max_relative_density);
       for (const auto& [name, v] : p.results) out.print(",{:.9g}", v);
       out.print("\n");
     }
   }
   bool has = false;
-  result(points.front(), ".unconfined_yield_strength_Pa", has);
+  if (finished != points.end()) result(*finished, ".unconfined_yield_strength_Pa", has);
   if (!has) return;
   auto out = fmt::output_file((dir / "flow_function.csv").string());
   out.print("consolidation_stress_Pa,unconfined_yield_strength_Pa,flowability_ffc,"
             "column_relative_density\n");
   for (const auto& p : points) {
+    if (!p.failure.empty()) continue;
     bool f = false;
     out.print("{:.9g},{:.9g},{:.9g},{:.9g}\n", result(p, ".consolidation_stress_Pa", f),
               result(p, ".unconfined_yield_strength_Pa", f), result(p, ".flowability_ffc", f),
@@ -130,9 +142,23 @@ std::vector<SweepPoint> run_sweep(const io::Model& model, const RunOptions& opti
     if (options.progress)
       fmt::print(stderr, "sweep point {}/{}: process[{}].{} = {:g} {}\n", k + 1, sw.values.size(),
                  sw.stage, sw.key, sw.values[k], unit_of(sw.key));
-    const RunSummary s = run_case(io::sweep_point(model, k), o);
-    points.push_back(point_of(sw.values[k], s));
-    write_point(done, points.back());
+    const fs::path failed = point_dir / "point_failed.txt";
+    fs::remove(failed);
+    try {
+      const RunSummary s = run_case(io::sweep_point(model, k), o);
+      points.push_back(point_of(sw.values[k], s));
+      write_point(done, points.back());
+    } catch (const RunError& e) {
+      // The other points may still be what the user needs (a press beyond the law's range at the
+      // highest value should not cost the lower ones): record it and go on.
+      SweepPoint p;
+      p.value = sw.values[k];
+      p.failure = e.what();
+      fmt::output_file(failed.string()).print("{}\n", p.failure);
+      if (options.progress)
+        fmt::print(stderr, "sweep point {}/{} failed: {}\n", k + 1, sw.values.size(), p.failure);
+      points.push_back(std::move(p));
+    }
   }
   write_tables(dir, model, points);
   return points;

@@ -69,6 +69,47 @@ TEST(FlowFunctionSlow, SweepRunsEachPointAndWritesTheFlowFunction) {
             result(points[1], "unconfined_yield_strength_Pa"));
 }
 
+// A point that stops with a run error (here a press far beyond the law's range: an instability)
+// does not stop the sweep: the other points finish, sweep.csv marks the failed one, the flow
+// function leaves it out, and a resumed sweep runs it again but reads the finished ones back.
+TEST(FlowFunctionSlow, AFailedPointIsRecordedAndTheOthersFinish) {
+  const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
+  std::string text = test::read_text(file);
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"count = 400", "count = 150"},
+        {"radius = \"3.5 mm\"", "radius = \"2.6 mm\""},
+        {"values = [\"10 kPa\", \"160 kPa\"]", "values = [\"50 MPa\", \"10 kPa\"]"}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const io::Model model = io::parse_case(text, file, "");
+  process::RunOptions options;
+  options.out_dir = testing::TempDir() + "/sweep_failed_point";
+  options.force = true;
+  options.progress = false;
+  const auto points = process::run_sweep(model, options);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_NE(points[0].failure.find("instability"), std::string::npos) << points[0].failure;
+  EXPECT_TRUE(points[1].failure.empty()) << points[1].failure;
+  EXPECT_GT(result(points[1], "unconfined_yield_strength_Pa"), 0.0);
+  EXPECT_EQ(test::read_text(options.out_dir + "/point_00/point_failed.txt"),
+            points[0].failure + "\n");
+  const std::string sweep = test::read_text(options.out_dir + "/sweep.csv");
+  EXPECT_NE(sweep.find("_Pa,status,peak_punch_pressure_Pa"), std::string::npos) << sweep;
+  EXPECT_NE(sweep.find("\n50000000,failed,,"), std::string::npos) << sweep;
+  EXPECT_NE(sweep.find("\n10000,ok,"), std::string::npos) << sweep;
+  const std::string table = test::read_text(options.out_dir + "/flow_function.csv");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 2); // header and the finished point
+
+  options.resume = true;
+  const auto again = process::run_sweep(model, options);
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_FALSE(again[0].failure.empty()); // run again, and fails again
+  EXPECT_EQ(result(again[1], "unconfined_yield_strength_Pa"),
+            result(points[1], "unconfined_yield_strength_Pa"));
+}
+
 TEST(FlowFunction, BadSweepsAreRefused) {
   const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
   const std::string text = test::read_text(file);
