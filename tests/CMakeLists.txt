@@ -73,14 +73,17 @@ set_tests_properties(python.workflow_examples PROPERTIES LABELS "slow;example;wh
                                                          FIXTURES_REQUIRED example_runs)
 
 # Each seed paper's trend, in the reduced versions of examples/seeds/ (docs/validation.md):
-# Release only, whole runs. Seed 001 has no reduced version (see validate.py); seed 003's (about
-# a minute on one thread) is a test of its own so that it runs beside the others.
+# Release only, whole runs. Seeds 001 and 003 (one to two minutes each on one thread) are tests
+# of their own so that they run beside the others.
 add_test(NAME seeds.reduced
          COMMAND ${TAMP_PY} ${PROJECT_SOURCE_DIR}/examples/seeds/validate.py $<TARGET_FILE:tamp>
                  ${CMAKE_CURRENT_BINARY_DIR}/seeds --reduced --seed 000 --seed 002 --seed 004)
 add_test(NAME seeds.reduced_003
          COMMAND ${TAMP_PY} ${PROJECT_SOURCE_DIR}/examples/seeds/validate.py $<TARGET_FILE:tamp>
                  ${CMAKE_CURRENT_BINARY_DIR}/seeds_003 --reduced --seed 003)
-set_tests_properties(seeds.reduced seeds.reduced_003
+add_test(NAME seeds.reduced_001
+         COMMAND ${TAMP_PY} ${PROJECT_SOURCE_DIR}/examples/seeds/validate.py $<TARGET_FILE:tamp>
+                 ${CMAKE_CURRENT_BINARY_DIR}/seeds_001 --reduced --seed 001)
+set_tests_properties(seeds.reduced seeds.reduced_001 seeds.reduced_003
                      PROPERTIES LABELS "slow;seeds;whole_run" TIMEOUT 900 COST 60)
 set_tests_properties(example.flow_function PROPERTIES COST 60)

@@ -8,7 +8,8 @@ exit status is 1.
 
   validate.py TAMP OUTDIR [--reduced] [--seed 000 --seed 002 ...]
 
---reduced runs the versions CI runs (tests/CMakeLists.txt: seeds.reduced, seeds.reduced_003):
+--reduced runs the versions CI runs (tests/CMakeLists.txt: seeds.reduced, seeds.reduced_001,
+seeds.reduced_003):
 fewer particles and fewer points, seconds each, with the same checks. The full versions take
 minutes each on 2 cores.
 """
@@ -452,14 +453,22 @@ def sweep(st, case, name, sets=()):
 
 def seed_001(st):
     """Avicel PH102: the tensile strength of the compact rises with the compaction pressure."""
-    rows, _ = sweep(st, "001_avicel_tensile.toml", "sweep")
+    # Reduced: the same bed, the lowest and the third pressure (5 and 15 MPa: 20 MPa reaches the
+    # overlap limit 0.8 R* in some fills, and its strength scatters most).
+    small = ['sweep.values=["5 MPa", "15 MPa"]'] if st.reduced else []
+    rows, _ = sweep(st, "001_avicel_tensile.toml", "sweep", small)
     key = next(k for k in rows[0] if k.endswith("tensile.tensile_strength_Pa"))
     p = [float(r["process[3].target_pressure_Pa"]) / 1e6 for r in rows]
     strength = [float(r[key]) / 1e3 for r in rows]
     density = [float(r["max_relative_density"]) for r in rows]
-    st.check("001: the tensile strength rises with the compaction pressure (Fig. 13)",
-             strength == sorted(strength) and strength[-1] > strength[0],
-             f"{dict(zip(p, [round(x, 2) for x in strength]))} kPa")
+    n = len(p)
+    mp, ms = sum(p) / n, sum(strength) / n
+    slope = sum((a - mp) * (b - ms) for a, b in zip(p, strength)) / sum((a - mp) ** 2 for a in p)
+    st.check("001: the tensile strength rises with the compaction pressure (Fig. 13): the highest "
+             "pressure's at least 1.5 x the lowest's, and a rising fit",
+             len(rows) >= 2 and strength[-1] > 1.5 * strength[0] and slope > 0.0,
+             f"{dict(zip(p, [round(x, 2) for x in strength]))} kPa, ratio "
+             f"{strength[-1] / strength[0]:.2f}, slope {slope:.2f} kPa/MPa")
     st.table(["compaction pressure [MPa]", "relative density at the peak", "tensile strength [kPa]"],
              [[f"{a:g}", f"{d:.3f}", f"{b:.2f}"] for a, d, b in zip(p, density, strength)])
     fig, ax = plt.subplots(figsize=(5, 4))
@@ -508,8 +517,6 @@ def seed_003(st):
 
 
 SEEDS = {"000": seed_000, "001": seed_001, "002": seed_002, "003": seed_003, "004": seed_004}
-# Minutes even scaled: CI asserts its trend through other tests (docs/validation.md).
-FULL_ONLY = {"001"}
 
 
 def main():
@@ -521,9 +528,6 @@ def main():
     a = ap.parse_args()
     report, failed = [], 0
     for name in a.seed or sorted(SEEDS):
-        if a.reduced and name in FULL_ONLY:
-            print(f"skip seed {name}: no reduced version (minutes even reduced; see docs/validation.md)")
-            continue
         out = a.outdir / f"seed_{name}"
         out.mkdir(parents=True, exist_ok=True)
         st = Study(a.tamp, out, a.reduced)

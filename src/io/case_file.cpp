@@ -1134,6 +1134,9 @@ private:
         ts.max_strain = r.quantity("max_strain", Dimension::dimensionless, Need::optional,
                                    Bounds{0.0, 1.0, true, false})
                             .value_or(ts.max_strain);
+        ts.glue_depth =
+            r.quantity("glue_depth", Dimension::length, Need::optional, Bounds::non_negative())
+                .value_or(ts.glue_depth);
         st.spec = ts;
       } else {
         // The other keys of an unknown stage cannot be checked: report the stage name only.

@@ -169,6 +169,7 @@ struct TensileStage {
   double velocity = 0.0;     // upper punch speed, away from the compact [m/s]
   double end_fraction = 0.5; // failure: the pull has fallen to this fraction of its peak [-]
   double max_strain = 0.1;   // give up after the punches opened this fraction of the height [-]
+  double glue_depth = 0.0;   // glue the particles within this gap of a punch face too [m]
 };
 
 struct Stage {

@@ -910,12 +910,14 @@ private:
 };
 
 // tensile: the axial tensile test of the compact in the die (seed 001). The particles touching
-// a punch at the start are glued to it (they move with it, without spin) and both punches stop
-// touching anything else; the upper punch then rises at a constant speed. The pull is the force
-// of the bed on the upper glued layer, -F_z (the compact, still compressed at the start, first
-// unloads, then pulls). Failure (FailureDetector): the pull, smoothed over an opening of
-// 0.02 % of the height H, has fallen to end_fraction of its peak, looked for once the punch has
-// opened 1 % of H past the first pull. Tensile strength F_peak / (pi R^2).
+// a punch at the start, or within glue_depth of its face (a glue layer that also wets the face's
+// particles the sprung-back compact no longer presses), are glued to it (they move with it,
+// without spin) and both punches stop touching anything else; the upper punch then rises at a
+// constant speed. The pull is the force of the bed on the upper glued layer, -F_z (the compact,
+// still compressed at the start, first unloads, then pulls). Failure (FailureDetector): the pull,
+// smoothed over an opening of 0.02 % of the height H, has fallen to end_fraction of its peak,
+// looked for once the punch has opened 1 % of H past the first pull. Tensile strength
+// F_peak / (pi R^2).
 class Tensile final : public StrengthTest {
 public:
   explicit Tensile(const io::TensileStage& s)
@@ -928,7 +930,10 @@ public:
       std::vector<std::size_t> glued;
       const auto& p = c.world.particles;
       for (std::size_t i = 0; i < p.size(); ++i)
-        if (engine::wall_gap(c.world.walls[w], p.x[i], p.radius[i]).touching) glued.push_back(i);
+        if (engine::wall_gap(c.world.walls[w], p.x[i], p.radius[i]).touching ||
+            (spec_.glue_depth > 0.0 &&
+             engine::within_reach(c.world.walls[w], p.x[i], p.radius[i], spec_.glue_depth)))
+          glued.push_back(i);
       if (glued.empty())
         throw RunError(fmt::format("tensile: no particle touches the {} at t = {:.6g} s: nothing "
                                    "to glue to it",

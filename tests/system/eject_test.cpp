@@ -161,17 +161,22 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
   // Pressed to 0.3 MPa and pulled apart in the die by the glued punch layers (seed 001's test):
   // the adhesive (JKR) compact pulls; the same powder without adhesion (Hertz-Mindlin) holds a
   // fraction of it (the die wall's friction on the glued layers is not part of the pull).
-  auto tensile = [](const std::string& law) {
+  // With glue_depth (half a diameter) the glue also holds the face's particles that no longer
+  // touch it: more of them, and a compact that pulls at least as hard.
+  struct Pull {
+    double strength, glued_upper, glued_lower;
+  };
+  auto tensile = [](const std::string& law, const std::string& glue = "") -> Pull {
     std::string text = test::test_data("small_compact.toml");
     const auto from = text.find("[[process]]\nstage = \"release\"");
     text.replace(from, text.find("[output]") - from,
-                 "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n\n");
+                 "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n" + glue + "\n");
     if (law == "hertz_mindlin")
       text = replaced(text, "normal = \"jkr\"\njkr = { surface_energy = \"0.5 J/m2\" }",
                       "normal = \"hertz_mindlin\"");
     const io::Model model = io::parse_case(text, "tensile.toml", "");
     process::RunOptions options;
-    options.out_dir = testing::TempDir() + "/tensile_" + law;
+    options.out_dir = testing::TempDir() + "/tensile_" + law + (glue.empty() ? "" : "_glue");
     options.force = true;
     options.progress = false;
     const process::RunSummary s = process::run_case(model, options);
@@ -186,10 +191,16 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
     EXPECT_GT(get("glued_to_lower_punch"), 5.0);
     EXPECT_NEAR(get("tensile_strength_Pa"), get("peak_tensile_force_N") / (M_PI * 3.5e-3 * 3.5e-3),
                 1e-9 * get("tensile_strength_Pa"));
-    std::printf("%s: tensile strength %.4g Pa\n", law.c_str(), get("tensile_strength_Pa"));
-    return get("tensile_strength_Pa");
+    std::printf("%s%s: tensile strength %.4g Pa, glued %g / %g\n", law.c_str(),
+                glue.empty() ? "" : " (glue_depth 0.5 mm)", get("tensile_strength_Pa"),
+                get("glued_to_upper_punch"), get("glued_to_lower_punch"));
+    return {get("tensile_strength_Pa"), get("glued_to_upper_punch"), get("glued_to_lower_punch")};
   };
-  const double adhesive = tensile("jkr"), frictional = tensile("hertz_mindlin");
-  EXPECT_GT(adhesive, 20.0); // the diametral test of the same compact gives ~60-120 Pa
-  EXPECT_LT(frictional, 0.1 * adhesive);
+  const Pull adhesive = tensile("jkr"), frictional = tensile("hertz_mindlin");
+  EXPECT_GT(adhesive.strength, 20.0); // the diametral test of the same compact gives ~60-120 Pa
+  EXPECT_LT(frictional.strength, 0.1 * adhesive.strength);
+  const Pull deep = tensile("jkr", "glue_depth = \"0.5 mm\"\n");
+  EXPECT_GT(deep.glued_upper, adhesive.glued_upper);
+  EXPECT_GT(deep.glued_lower, adhesive.glued_lower);
+  EXPECT_GT(deep.strength, 0.9 * adhesive.strength);
 }
