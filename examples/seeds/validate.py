@@ -281,8 +281,11 @@ def psd(n):
 def seed_002(st):
     """Maltodextrin: JKR against EEPA (elastic recovery), and the PSD's effect with JKR."""
     # Reduced: a smaller die, PSD 7 as the broad one (its smallest class sets a 1.2 x longer time
-    # step than PSD 9's), and the settle cut at 5 ms (the ballistic bed is at rest from the start).
-    small = (["die.radius=\"3.5 mm\"", "powder.mass=\"0.17 g\"", "process[1].max_duration=0.005"]
+    # step than PSD 9's), the settle cut at 5 ms (the ballistic bed is at rest from the start), and
+    # the punch's travel to 5.3 mm (a relative density of 0.62: 142 spheres of PSD 1 across a
+    # 7 mm die chain beyond 0.9 R* at 0.64).
+    small = (["die.radius=\"3.5 mm\"", "powder.mass=\"0.17 g\"", "process[1].max_duration=0.005",
+              "process[2].target_position=\"5.3 mm\""]
              if st.reduced else [])
     pressure = []
     widths = [1, 7] if st.reduced else [1, 3, 5, 7, 9]
@@ -305,17 +308,26 @@ def seed_002(st):
     st.check("002: the broad PSD ends denser than the narrow one (Fig. 10)",
              broad["final"] > narrow["final"],
              f"PSD {widths[0]}: {narrow['final']:.4f}, PSD {widths[-1]}: {broad['final']:.4f}")
-    # Not reproduced at full size (docs/validation.md): the recovery is the same within 0.002
-    # from PSD 1 to PSD 9, so it is reported, not checked.
-    st.lines.append("Elastic recovery by PSD (the paper: it falls as the PSD widens; not checked): "
-                    + ", ".join(f"PSD {n} {jkr[n]['recovery']:.4f}" for n in widths))
-    st.lines.append("")
+    # The same punch travel for every PSD (the paper's protocol): the broad bed's denser network
+    # carries the travel at a lower stress and springs back less.
+    st.check("002: the broad PSD recovers less than the narrow one (Fig. 11)",
+             broad["recovery"] < 0.95 * narrow["recovery"],
+             f"PSD {widths[0]}: {narrow['recovery']:.4f}, PSD {widths[-1]}: {broad['recovery']:.4f}")
+    peak_line = ("Peak punch pressure by PSD at the same travel (the paper: it falls as the PSD "
+                 "widens, Sec. 4.1.3.1): "
+                 + ", ".join(f"PSD {n} {jkr[n]['peak'] / 1e6:.2f} MPa" for n in widths))
+    if st.reduced:  # 142 and 180 spheres: the peak scatters by as much as the effect (not checked)
+        st.lines.append(peak_line + " (not checked in the reduced bed)")
+        st.lines.append("")
+    else:
+        st.check("002: the broad PSD reaches the same height at a lower peak pressure (Sec. 4.1.3.1)",
+                 broad["peak"] < 0.9 * narrow["peak"], peak_line)
     cls = sorted(broad["classes"], key=lambda c: c["diameter_m"])
     st.check("002: the largest particles have the most contacts (Fig. 14)",
              cls[-1]["coordination"] > 1.5 * cls[0]["coordination"],
              f"smallest {cls[0]['coordination']:.2f}, largest {cls[-1]['coordination']:.2f}")
 
-    st.lines.append(f"JKR against EEPA (PSD {widths[-1]}, pressed to 10 MPa):")
+    st.lines.append(f"JKR against EEPA (PSD {widths[-1]}, the same punch travel):")
     st.lines.append("")
     st.table(["law", "particles", "settled density", "max density", "final density",
               "elastic recovery", "contacts at the peak"],
@@ -324,10 +336,12 @@ def seed_002(st):
               for name, r in (("JKR", broad), ("EEPA", eepa))])
     st.lines.append("The PSDs with JKR:")
     st.lines.append("")
-    st.table(["PSD", "classes [um, x3]", "particles", "settled density", "final density",
-              "elastic recovery", "coordination smallest / largest class"],
+    st.table(["PSD", "classes [um, x3]", "particles", "settled density", "peak pressure [MPa]",
+              "max density", "final density", "elastic recovery",
+              "coordination smallest / largest class"],
              [[str(n), f"{PSD_CLASSES_UM[PSD_RANGES[n][0]]}-{PSD_CLASSES_UM[PSD_RANGES[n][1]]}",
-               str(r["particles"]), f"{r['fill']:.3f}", f"{r['final']:.3f}", f"{r['recovery']:.3f}",
+               str(r["particles"]), f"{r['fill']:.3f}", f"{r['peak'] / 1e6:.2f}", f"{r['max']:.3f}",
+               f"{r['final']:.3f}", f"{r['recovery']:.3f}",
                "{:.1f} / {:.1f}".format(*[c["coordination"] for c in
                                           (min(r["classes"], key=lambda c: c["diameter_m"]),
                                            max(r["classes"], key=lambda c: c["diameter_m"]))])]
