@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <gtest/gtest.h>
+#include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "io/case_file.hpp"
 #include "process/sweep.hpp"
@@ -26,24 +28,35 @@ double result(const process::SweepPoint& p, const std::string& suffix) {
   return std::nan("");
 }
 
+// small_flow.toml with 150 particles (the mechanics of the sweep, in seconds) and the given
+// further edits of its text.
+io::Model small_sweep(std::vector<std::pair<std::string, std::string>> edits) {
+  const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
+  std::string text = test::read_text(file);
+  edits.insert(edits.begin(),
+               {{"count = 400", "count = 150"}, {"radius = \"3.5 mm\"", "radius = \"2.6 mm\""}});
+  for (const auto& [from, to] : edits) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("small_flow.toml has no " + from);
+    text.replace(at, from.size(), to);
+  }
+  return io::parse_case(text, file, "");
+}
+
+process::RunOptions quiet_into(const std::string& name) {
+  process::RunOptions options;
+  options.out_dir = testing::TempDir() + "/" + name;
+  options.force = true;
+  options.progress = false;
+  return options;
+}
+
 } // namespace
 
 TEST(FlowFunctionSlow, SweepRunsEachPointAndWritesTheFlowFunction) {
-  const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
-  // 150 particles: the mechanics of the sweep, in seconds.
-  std::string text = test::read_text(file);
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"count = 400", "count = 150"},
-                                 {"radius = \"3.5 mm\"", "radius = \"2.6 mm\""}}) {
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
-  const io::Model model = io::parse_case(text, file, "");
+  const io::Model model = small_sweep({});
   ASSERT_TRUE(model.sweep.has_value());
-  process::RunOptions options;
-  options.out_dir = testing::TempDir() + "/flow_function";
-  options.force = true;
-  options.progress = false;
+  process::RunOptions options = quiet_into("flow_function");
   const auto points = process::run_sweep(model, options);
   ASSERT_EQ(points.size(), 2u);
   for (const auto& p : points) {
@@ -73,21 +86,9 @@ TEST(FlowFunctionSlow, SweepRunsEachPointAndWritesTheFlowFunction) {
 // does not stop the sweep: the other points finish, sweep.csv marks the failed one, the flow
 // function leaves it out, and a resumed sweep runs it again but reads the finished ones back.
 TEST(FlowFunctionSlow, AFailedPointIsRecordedAndTheOthersFinish) {
-  const std::string file = std::string(TAMP_TEST_DATA) + "/small_flow.toml";
-  std::string text = test::read_text(file);
-  for (const auto& [from, to] :
-       {std::pair<std::string, std::string>{"count = 400", "count = 150"},
-        {"radius = \"3.5 mm\"", "radius = \"2.6 mm\""},
-        {"values = [\"10 kPa\", \"160 kPa\"]", "values = [\"50 MPa\", \"10 kPa\"]"}}) {
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
-  const io::Model model = io::parse_case(text, file, "");
-  process::RunOptions options;
-  options.out_dir = testing::TempDir() + "/sweep_failed_point";
-  options.force = true;
-  options.progress = false;
+  const io::Model model =
+      small_sweep({{"values = [\"10 kPa\", \"160 kPa\"]", "values = [\"50 MPa\", \"10 kPa\"]"}});
+  process::RunOptions options = quiet_into("sweep_failed_point");
   const auto points = process::run_sweep(model, options);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_NE(points[0].failure.find("instability"), std::string::npos) << points[0].failure;
