@@ -935,9 +935,9 @@ public:
              engine::within_reach(c.world.walls[w], p.x[i], p.radius[i], spec_.glue_depth)))
           glued.push_back(i);
       if (glued.empty())
-        throw RunError(fmt::format("tensile: no particle touches the {} at t = {:.6g} s: nothing "
-                                   "to glue to it",
-                                   c.world.walls[w].name, c.world.time()));
+        throw RunError(fmt::format("tensile: no particle touches the {} at t = {:.6g} s (or lies "
+                                   "within glue_depth = {:g} m of it): nothing to glue to it",
+                                   c.world.walls[w].name, c.world.time(), spec_.glue_depth));
       c.world.attach(glued, w);
       c.world.walls[w].active = false;
       glued_[w == c.die.upper ? 0 : 1] = glued.size();

@@ -154,6 +154,7 @@ std::vector<SweepPoint> run_sweep(const io::Model& model, const RunOptions& opti
       SweepPoint p;
       p.value = sw.values[k];
       p.failure = e.what();
+      fs::create_directories(point_dir); // the error may come before the run made it
       fmt::output_file(failed.string()).print("{}\n", p.failure);
       if (options.progress)
         fmt::print(stderr, "sweep point {}/{} failed: {}\n", k + 1, sw.values.size(), p.failure);
