@@ -73,7 +73,7 @@ set_tests_properties(python.workflow_examples PROPERTIES LABELS "slow;example;wh
                                                          FIXTURES_REQUIRED example_runs)
 
 # Each seed paper's trend, in the reduced versions of examples/seeds/ (docs/validation.md):
-# Release only, whole runs. Seeds 001 and 003 (one to two minutes each on one thread) are tests
+# Release only, whole runs. Seeds 001 and 003 (about a minute each on one thread) are tests
 # of their own so that they run beside the others.
 add_test(NAME seeds.reduced
          COMMAND ${TAMP_PY} ${PROJECT_SOURCE_DIR}/examples/seeds/validate.py $<TARGET_FILE:tamp>

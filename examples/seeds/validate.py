@@ -468,8 +468,11 @@ def sweep(st, case, name, sets=()):
 def seed_001(st):
     """Avicel PH102: the tensile strength of the compact rises with the compaction pressure."""
     # Reduced: the same bed, the lowest and the third pressure (5 and 15 MPa: 20 MPa reaches the
-    # overlap limit 0.8 R* in some fills, and its strength scatters most).
-    small = ['sweep.values=["5 MPa", "15 MPa"]'] if st.reduced else []
+    # overlap limit 0.8 R* in some fills, and its strength scatters most), and the settle cut at
+    # 5 ms of its 18 (15 / 5 MPa strength ratios over three fills: 2.22, 2.81, 2.26 against the
+    # full settle's 2.14, 2.80, 1.99).
+    small = (['sweep.values=["5 MPa", "15 MPa"]', "process[1].max_duration=0.005"]
+             if st.reduced else [])
     rows, _ = sweep(st, "001_avicel_tensile.toml", "sweep", small)
     key = next(k for k in rows[0] if k.endswith("tensile.tensile_strength_Pa"))
     p = [float(r["process[3].target_pressure_Pa"]) / 1e6 for r in rows]
