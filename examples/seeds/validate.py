@@ -287,11 +287,10 @@ def seed_002(st):
     small = (["die.radius=\"3.5 mm\"", "powder.mass=\"0.17 g\"", "process[1].max_duration=0.005",
               "process[2].target_position=\"5.3 mm\""]
              if st.reduced else [])
-    pressure = []
     widths = [1, 7] if st.reduced else [1, 3, 5, 7, 9]
 
     def point(case, name, n):
-        s, rows = st.run(case, name, small + pressure + [psd(n)])
+        s, rows = st.run(case, name, small + [psd(n)])
         settled = float(stage_rows(rows, "settle")[-1]["relative_density"])
         return {"fill": settled, "max": s["max_relative_density"], "final": s["final_relative_density"],
                 "recovery": s["axial_elastic_recovery"], "peak": s["peak_punch_pressure_Pa"],
@@ -474,6 +473,10 @@ def seed_001(st):
     small = (['sweep.values=["5 MPa", "15 MPa"]', "process[1].max_duration=0.005"]
              if st.reduced else [])
     rows, _ = sweep(st, "001_avicel_tensile.toml", "sweep", small)
+    if len(rows) < 2:
+        st.check("001: the tensile strength rises with the compaction pressure (Fig. 13)", False,
+                 f"{len(rows)} point(s) finished: no trend to check")
+        return
     key = next(k for k in rows[0] if k.endswith("tensile.tensile_strength_Pa"))
     p = [float(r["process[3].target_pressure_Pa"]) / 1e6 for r in rows]
     strength = [float(r[key]) / 1e3 for r in rows]
@@ -483,7 +486,7 @@ def seed_001(st):
     slope = sum((a - mp) * (b - ms) for a, b in zip(p, strength)) / sum((a - mp) ** 2 for a in p)
     st.check("001: the tensile strength rises with the compaction pressure (Fig. 13): the highest "
              "pressure's at least 1.5 x the lowest's, and a rising fit",
-             len(rows) >= 2 and strength[-1] > 1.5 * strength[0] and slope > 0.0,
+             strength[-1] > 1.5 * strength[0] and slope > 0.0,
              f"{dict(zip(p, [round(x, 2) for x in strength]))} kPa, ratio "
              f"{strength[-1] / strength[0]:.2f}, slope {slope:.2f} kPa/MPa")
     st.table(["compaction pressure [MPa]", "relative density at the peak", "tensile strength [kPa]"],

@@ -120,9 +120,8 @@ struct Storakers {
   static double critical_dt(const Params& p, double m_eff, double r_eff, double overlap) noexcept {
     const double hertz = 2.0 * std::sqrt(m_eff / (2.0 * p.e_eff * std::sqrt(r_eff * overlap)));
     if (p.bond_ratio <= 0.0) return hertz;
-    const auto l = loading(p, r_eff, overlap);
-    const double k_bond =
-        bond_area_over_r(p, r_eff, l.radius) * (p.bond_ratio * l.pressure) * max_bond_slope(p);
+    const double k_bond = bond_area_over_r(p, r_eff, overlap) *
+                          (p.bond_ratio * loading(p, r_eff, overlap).pressure) * max_bond_slope(p);
     return std::min(hertz, 2.0 * std::sqrt(m_eff / k_bond));
   }
 
@@ -147,10 +146,17 @@ struct Storakers {
     return {f, m * f / d, f / (M_PI * a2), std::sqrt(a2)};
   }
 
-  // A/R of the bond force -A s0 e(d~/R) (BondArea), a_max the contact radius reached at
-  // delta_max; as a ratio, so that the force (A/R) R s0 e and its slope (A/R) s0 e' share it.
-  static double bond_area_over_r(const Params& p, double r, double a_max) noexcept {
-    return p.bond_area == BondArea::effective_radius ? M_PI * r : M_PI * a_max * a_max / r;
+  // The loading law's contact radius at overlap d > 0 (loading().radius, without its force).
+  static double loading_radius(const Params& p, double r, double d) noexcept {
+    return d < p.delta_e_ratio * r ? std::sqrt(r * d) : std::sqrt(2.0 * p.c2 * r * d);
+  }
+
+  // A/R of the bond force -A s0 e(d~/R) (BondArea) for a contact loaded to delta_max; as a ratio,
+  // so that the force (A/R) R s0 e and its slope (A/R) s0 e' share it.
+  static double bond_area_over_r(const Params& p, double r, double delta_max) noexcept {
+    if (p.bond_area == BondArea::effective_radius) return M_PI * r;
+    const double a_max = loading_radius(p, r, delta_max);
+    return M_PI * a_max * a_max / r;
   }
 
   // The bond function e(x) of seed 001 eq. 43 (x = d~/R < 0), >= 0.
@@ -197,12 +203,10 @@ evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics
     } else { // the tensile bond, while it holds
       const double x = shifted / r;
       if (s.bonded != 0.0 && x < -p.bond_cutoff * p.bond_length) next.bonded = 0.0; // broken
-      // The bond's strength A s0 (A of BondArea; the contact area is that of the virgin loading
-      // at delta_max, recomputed only here, where a contact is in tension).
-      const double a_max =
-          p.bond_area == BondArea::contact ? Storakers::loading(p, r, s.delta_max).radius : 0.0;
+      // The bond's strength A s0 (A of BondArea: the contact area is that of the virgin loading
+      // at delta_max).
       const double area_over_r =
-          next.bonded != 0.0 ? Storakers::bond_area_over_r(p, r, a_max) : 0.0;
+          next.bonded != 0.0 ? Storakers::bond_area_over_r(p, r, s.delta_max) : 0.0;
       const double s0 = p.bond_ratio * s.p0;
       fe = -area_over_r * r * s0 * Storakers::bond_shape(p, x);
       // The bond's stiffness |dF/d(delta)| = (A/R) s0 |e'| gives it the damping of the other

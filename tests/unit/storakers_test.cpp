@@ -155,6 +155,9 @@ TEST(Storakers, ContactAreaBondPullsCbTimesTheLoadingForce) {
   }
   EXPECT_NEAR(pull[1] / pull[0], fmax[1] / fmax[0], 1e-6);
   EXPECT_GT(pull[1] / pull[0], 1.6); // the force grows about as d^1.05; p0 only as d^0.05
+  // The bond's area uses the loading law's own contact radius, on both branches, to the bit.
+  for (const double d : {0.5 * p.delta_e_ratio * kR, 6e-6})
+    EXPECT_EQ(Storakers::loading_radius(p, kR, d), Storakers::loading(p, kR, d).radius) << d;
   // The reported stiffness is still the slope |dF/d(delta)| of the bond.
   const auto s = press(p, 6e-6);
   const double x = 6e-6 - s.delta_el - 0.3 * p.bond_length * kR, h = 1e-6 * p.bond_length * kR;
