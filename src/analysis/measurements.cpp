@@ -62,13 +62,14 @@ std::vector<ClassStatistics> class_statistics(const engine::World& world) {
   std::vector<double> force_sum(out.size(), 0.0);
   std::vector<std::size_t> ends(out.size(), 0);
   const auto& c = world.contacts();
+  const std::vector<double> normal_force = world.pair_forces().normal_force;
   for (std::size_t q = 0; q < c.size(); ++q) {
     if (!c.touching[q]) continue;
     for (const std::uint32_t i : {c.pairs[q].i, c.pairs[q].j}) {
       const std::size_t k = class_of[i];
       ++ends[k];
-      force_sum[k] += c.normal_force[q];
-      out[k].max_normal_force = std::max(out[k].max_normal_force, c.normal_force[q]);
+      force_sum[k] += normal_force[q];
+      out[k].max_normal_force = std::max(out[k].max_normal_force, normal_force[q]);
     }
   }
   std::vector<std::size_t> walls(out.size(), 0);
@@ -101,9 +102,10 @@ std::vector<PairStatistics> pair_statistics(const engine::World& world) {
     out[k].max_normal_force = std::max(out[k].max_normal_force, f);
   };
   const auto& c = world.contacts();
+  const std::vector<double> normal_force = world.pair_forces().normal_force;
   for (std::size_t q = 0; q < c.size(); ++q)
     if (c.touching[q])
-      add(p.material[c.pairs[q].i], p.material[c.pairs[q].j], false, c.normal_force[q]);
+      add(p.material[c.pairs[q].i], p.material[c.pairs[q].j], false, normal_force[q]);
   for (std::size_t w = 0; w < world.walls.size(); ++w) {
     const auto& wc = world.wall_contacts(w);
     for (std::size_t e = 0; e < wc.size(); ++e)
@@ -128,9 +130,10 @@ BedStress bed_stress(const engine::World& world, double volume) {
   };
   const auto& c = world.contacts();
   const auto& p = world.particles;
+  const std::vector<Vec3> force_on_j = world.pair_forces().force_on_j;
   for (std::size_t k = 0; k < c.size(); ++k)
     if (c.touching[k])
-      add(c.force_on_j[k], world.settings().periodic.image(p.x[c.pairs[k].j] - p.x[c.pairs[k].i]));
+      add(force_on_j[k], world.settings().periodic.image(p.x[c.pairs[k].j] - p.x[c.pairs[k].i]));
   for (std::size_t w = 0; w < world.walls.size(); ++w) {
     const auto& wc = world.wall_contacts(w);
     for (std::size_t e = 0; e < wc.size(); ++e) {

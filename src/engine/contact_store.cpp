@@ -25,12 +25,8 @@ void ContactStore::rebuild(std::size_t n_particles) {
   pairs.swap(next_pairs);
   state.swap(spare_state_);
   touching.swap(spare_touching_);
-  reserve_with_headroom(force_on_j, np);
-  reserve_with_headroom(normal_force, np);
   reserve_with_headroom(pair_of, 2 * np);
-  force_on_j.assign(pairs.size(), Vec3{});
-  normal_force.assign(pairs.size(), 0.0);
-  forget_torques();
+  forget_results();
 
   offset.assign(n_particles + 1, 0);
   for (const auto& p : pairs) {
@@ -46,34 +42,34 @@ void ContactStore::rebuild(std::size_t n_particles) {
   }
 }
 
-void ContactStore::keep_every_torque() {
-  if (torque_rows_ == TorqueRows::every) return; // (rebuild and renumber reset it)
+void ContactStore::keep_every_result() {
+  if (result_rows_ == ResultRows::every) return; // (rebuild and renumber reset it)
   const std::size_t np = pairs.size();
-  reserve_with_headroom(torque_row, np);
-  torque_row.resize(np);
-  std::iota(torque_row.begin(), torque_row.end(), 0u);
-  for (auto* v : {&torque_i, &torque_j}) {
+  reserve_with_headroom(result_row, np);
+  result_row.resize(np);
+  std::iota(result_row.begin(), result_row.end(), 0u);
+  for (auto* v : {&row_force, &row_torque_i, &row_torque_j}) {
     reserve_with_headroom(*v, np);
     v->assign(np, Vec3{});
   }
-  torque_rows_ = TorqueRows::every;
+  result_rows_ = ResultRows::every;
 }
 
-void ContactStore::keep_torques_of(const std::vector<std::uint8_t>& needs) {
+void ContactStore::keep_results_of(const std::vector<std::uint8_t>& needs) {
   const std::size_t np = pairs.size();
-  reserve_with_headroom(torque_row, np);
-  torque_row.resize(np);
+  reserve_with_headroom(result_row, np);
+  result_row.resize(np);
   std::uint32_t rows = 0;
   for (std::size_t k = 0; k < np; ++k)
-    torque_row[k] = (needs[pairs[k].i] | needs[pairs[k].j]) ? rows++ : kNoRow;
+    result_row[k] = (needs[pairs[k].i] | needs[pairs[k].j]) ? rows++ : kNoRow;
   // The rows are few (the pairs at the threads' borders): the arrays shrink to them once the
   // scalar path's full rows are no longer needed.
-  for (auto* v : {&torque_i, &torque_j}) {
+  for (auto* v : {&row_force, &row_torque_i, &row_torque_j}) {
     if (v->capacity() > 2 * static_cast<std::size_t>(rows) + 1024) std::vector<Vec3>().swap(*v);
     reserve_with_headroom(*v, rows);
     v->assign(rows, Vec3{});
   }
-  torque_rows_ = TorqueRows::listed;
+  result_rows_ = ResultRows::listed;
 }
 
 void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
@@ -118,7 +114,7 @@ void ContactStore::renumber(const std::vector<std::uint32_t>& new_of) {
   touching.swap(spare_touching_);
   state.swap(spare_state_);
   // The per-step results and the CSR lists are rebuilt by the rebuild() that follows.
-  forget_torques();
+  forget_results();
 }
 
 } // namespace tamp::engine

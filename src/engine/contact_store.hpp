@@ -1,6 +1,6 @@
 #pragma once
 // Particle-particle contacts in canonical (i < j) order, with per-contact law history that
-// survives neighbour-list rebuilds, and the per-contact results of the current step. Each particle
+// survives neighbour-list rebuilds, and the per-contact results a force sum needs. Each particle
 // has a fixed-order list of its contacts (CSR) so that force sums do not depend on threads.
 #include <cstdint>
 #include <vector>
@@ -16,30 +16,28 @@ struct ContactStore {
   std::vector<PairIndex> pairs;
   LawStateArray state; // the World sets its width to its laws'
   std::vector<std::uint8_t> touching;
-  static constexpr std::uint32_t kNoRow = 0xffffffffu; // torque_row: the pair's torques not kept
 
-  // Results of the last force evaluation.
-  std::vector<Vec3> force_on_j; // the force on i is its negative
-  std::vector<double> normal_force;
-  // The pairs' torques on their two ends, kept only where a sum reads them (sums_of): for every
-  // pair on the scalar path, and on the batched path only for the pairs with an end shared between
-  // threads (the others' torques go straight to their particles). Pair k's torques are row
-  // torque_row[k] of torque_i and torque_j, or kNoRow. 48 bytes a pair were most of what a dense
-  // bed held per contact and was never read.
-  std::vector<std::uint32_t> torque_row;
-  std::vector<Vec3> torque_i, torque_j;
+  // The pairs' results of the last force evaluation (force on j, torques on both ends), kept only
+  // where a sum reads them (sums_of): for every pair on the scalar path, and on the batched path
+  // only for the pairs with an end shared between threads (the others' results go straight to
+  // their particles). Pair k's results are row result_row[k] of row_force, row_torque_i and
+  // row_torque_j, or kNoRow. Storing every pair's force and normal force at every step, only for
+  // the outputs, was 4-15 % of a dense die's run (their cache lines read and written back each
+  // step); the outputs evaluate the forces when they are taken instead (World::pair_forces).
+  static constexpr std::uint32_t kNoRow = 0xffffffffu; // result_row: the pair has no row
+  std::vector<std::uint32_t> result_row;
+  std::vector<Vec3> row_force, row_torque_i, row_torque_j; // the force on i is -row_force
   // Rows for every pair (row k = pair k), zeroed: what the scalar path needs. Does nothing when
   // the rows are already so.
-  void keep_every_torque();
+  void keep_every_result();
   // Rows, zeroed, only for the pairs with an end for which `needs[p]` is non-zero.
-  void keep_torques_of(const std::vector<std::uint8_t>& needs);
-  enum class TorqueRows { none, every, listed };
-  TorqueRows torque_rows() const noexcept { return torque_rows_; }
+  void keep_results_of(const std::vector<std::uint8_t>& needs);
+  enum class ResultRows { none, every, listed };
+  ResultRows result_rows() const noexcept { return result_rows_; }
   // Pair k has come apart: its results are zero.
   void clear_results(std::size_t k) noexcept {
-    force_on_j[k] = {};
-    normal_force[k] = 0.0;
-    if (const std::uint32_t r = torque_row[k]; r != kNoRow) torque_i[r] = torque_j[r] = {};
+    if (const std::uint32_t r = result_row[k]; r != kNoRow)
+      row_force[r] = row_torque_i[r] = row_torque_j[r] = {};
   }
   // CSR: the pairs of particle p are entries offset[p] .. offset[p+1] of pair_of, in increasing
   // pair order; an entry is (pair index << 1) | (1 if p is the pair's j), so the force sum needs
@@ -53,17 +51,17 @@ struct ContactStore {
   };
   // Particle p's force and torque from its pairs' stored results: `force` (its gravity), then
   // every pair in pair order, as the bits of every path require. Every pair of p must have its
-  // torques kept.
+  // results kept.
   Sums sums_of(std::uint32_t p, Vec3 force) const noexcept {
     Vec3 torque{};
     for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-      const std::uint32_t entry = pair_of[e], k = entry >> 1, r = torque_row[k];
+      const std::uint32_t entry = pair_of[e], k = entry >> 1, r = result_row[k];
       if (entry & 1u) {
-        force += force_on_j[k];
-        torque += torque_j[r];
+        force += row_force[r];
+        torque += row_torque_j[r];
       } else {
-        force -= force_on_j[k];
-        torque += torque_i[r];
+        force -= row_force[r];
+        torque += row_torque_i[r];
       }
     }
     return {force, torque};
@@ -86,12 +84,12 @@ struct ContactStore {
   // order again. A pair whose ends swap has its history seen from the other body; a pair with a
   // removed end (kRemoved) is dropped.
   void renumber(const std::vector<std::uint32_t>& new_of);
-  // The torques' rows are to be chosen again (keep_every_torque or keep_torques_of) before the
+  // The results' rows are to be chosen again (keep_every_result or keep_results_of) before the
   // next force evaluation, as after rebuild().
-  void forget_torques() noexcept { torque_rows_ = TorqueRows::none; }
+  void forget_results() noexcept { result_rows_ = ResultRows::none; }
 
 private:
-  TorqueRows torque_rows_ = TorqueRows::none; // none: to be chosen before the next evaluation
+  ResultRows result_rows_ = ResultRows::none; // none: to be chosen before the next evaluation
   LawStateArray spare_state_;                 // the buffer of the next build's histories
   std::vector<std::uint8_t> spare_touching_;
   std::vector<std::uint32_t> cursor_; // per particle, while the CSR lists are filled

@@ -300,7 +300,7 @@ void World::compute_pair_forces() {
   const double dt = settings_.dt;
   std::size_t touching = 0;
   double worst = 0.0;    // largest overlap / R*, for instability detection
-  c.keep_every_torque(); // gather_forces sums every particle from the stored results: row k = k
+  c.keep_every_result(); // gather_forces sums every particle from the stored results: row k = k
 #pragma omp parallel for schedule(static) reduction(+ : touching) reduction(max : worst) if (np >= kParallelMin)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
@@ -339,12 +339,11 @@ void World::compute_pair_forces() {
     c.touching[k] = 1;
     ++touching;
     const Vec3 fj = f.normal * n + f.tangential;
-    c.force_on_j[k] = fj;
-    c.normal_force[k] = f.normal;
-    c.torque_i[k] =
+    c.row_force[k] = fj; // row k = pair k here
+    c.row_torque_i[k] =
         cross(arm_i, -fj) + contact::rolling_torque(model.rolling_friction, f.normal, p.radius[i],
                                                     p.omega[i], p.inertia[i], dt);
-    c.torque_j[k] =
+    c.row_torque_j[k] =
         cross(arm_j, fj) + contact::rolling_torque(model.rolling_friction, f.normal, p.radius[j],
                                                    p.omega[j], p.inertia[j], dt);
   }

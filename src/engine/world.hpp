@@ -77,6 +77,18 @@ public:
   std::int64_t rebuilds() const noexcept { return rebuilds_; }
   const EngineSettings& settings() const noexcept { return settings_; }
   const ContactStore& contacts() const noexcept { return contacts_; }
+  // The force on j and the normal force of every candidate pair (zero for the open ones) in the
+  // current state, for the outputs: each touching pair's law evaluated at the present positions,
+  // velocities and histories, on a copy of its history and with dt = 0 (no history advances, and
+  // nothing of the world changes). The stepping does not store them: that was 4-15 % of a dense
+  // die's run (engine/contact_store.hpp). They differ from the forces of the last step only by
+  // the half kick of the velocities since (the damping) and round-off. Costs about one step's
+  // pair evaluation; the same on every path and thread count.
+  struct PairForces {
+    std::vector<Vec3> force_on_j; // the force on i is its negative
+    std::vector<double> normal_force;
+  };
+  PairForces pair_forces() const;
   const WallContacts& wall_contacts(std::size_t w) const { return wall_contacts_[w]; }
   std::size_t touching_pairs() const noexcept { return touching_pairs_; }
   const contact::ContactModel& model(std::uint16_t a, std::uint16_t b) const {

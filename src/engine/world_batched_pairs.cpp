@@ -222,7 +222,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
       shared_list_.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  contacts_.keep_torques_of(shared_); // the rows of the pairs summed after the loop
+  contacts_.keep_results_of(shared_); // the rows of the pairs summed after the loop
   shared_threads_ = threads;
 }
 
@@ -251,7 +251,7 @@ void World::compute_pair_forces_batched() {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
     if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
-        c.torque_rows() != ContactStore::TorqueRows::listed)
+        c.result_rows() != ContactStore::ResultRows::listed)
       mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
       // (the barrier at the end of `single`: every thread sees the marks)
 #pragma omp for schedule(static)
@@ -337,12 +337,11 @@ void World::compute_pair_forces_batched() {
           xi[0] = batch.ox[q], xi[1] = batch.oy[q], xi[2] = batch.oz[q];
         }
         c.touching[k] = 1;
-        c.force_on_j[k] = fj;
-        c.normal_force[k] = batch.fn[q];
-        if (shared_[i] | shared_[j]) { // summed below (a private end's torque is not read)
-          const std::uint32_t r = c.torque_row[k];
-          c.torque_i[r] = ti;
-          c.torque_j[r] = tj;
+        if (shared_[i] | shared_[j]) { // summed below (a private end's results are not read)
+          const std::uint32_t r = c.result_row[k];
+          c.row_force[r] = fj;
+          c.row_torque_i[r] = ti;
+          c.row_torque_j[r] = tj;
         }
         if (!shared_[i]) {
           p.force[i] -= fj;

@@ -68,11 +68,13 @@ void World::save(BinaryWriter& out) const {
 
   const auto& c = contacts_;
   out.put_vector(c.pairs), out.put_vector(c.state.raw()), out.put_vector(c.touching);
-  // The pairs' torques are not needed to resume (every one is written again before a sum reads
-  // it, and their rows are chosen afresh): empty lists, where older checkpoints have full ones.
-  const std::vector<Vec3> no_torques;
-  out.put_vector(c.force_on_j), out.put_vector(no_torques), out.put_vector(no_torques);
-  out.put_vector(c.normal_force), out.put_vector(c.offset), out.put_vector(c.pair_of);
+  // The pairs' results are not needed to resume (every one is written again before a sum reads
+  // it, their rows are chosen afresh, and the outputs evaluate the forces they report): empty
+  // lists, where older checkpoints have full ones.
+  const std::vector<Vec3> no_results;
+  const std::vector<double> no_normal_forces;
+  out.put_vector(no_results), out.put_vector(no_results), out.put_vector(no_results);
+  out.put_vector(no_normal_forces), out.put_vector(c.offset), out.put_vector(c.pair_of);
 
   out.put_vector(x_at_build_);
   out.put(forces_valid_);
@@ -130,10 +132,11 @@ void World::load(BinaryReader& in) {
 
   auto& c = contacts_;
   in.get_vector(c.pairs), in.get_vector(c.state.raw()), in.get_vector(c.touching);
-  std::vector<Vec3> old_torques; // read past (see save)
-  in.get_vector(c.force_on_j), in.get_vector(old_torques), in.get_vector(old_torques);
-  c.forget_torques();
-  in.get_vector(c.normal_force), in.get_vector(c.offset), in.get_vector(c.pair_of);
+  std::vector<Vec3> old_results; // read past (see save)
+  std::vector<double> old_normal_forces;
+  in.get_vector(old_results), in.get_vector(old_results), in.get_vector(old_results);
+  c.forget_results();
+  in.get_vector(old_normal_forces), in.get_vector(c.offset), in.get_vector(c.pair_of);
 
   in.get_vector(x_at_build_);
   in.get(forces_valid_);

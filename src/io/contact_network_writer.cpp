@@ -12,6 +12,7 @@ namespace tamp::io {
 void write_contact_network_vtp(const std::string& path, const engine::World& world) {
   const auto& p = world.particles;
   const auto& c = world.contacts();
+  const engine::World::PairForces forces = world.pair_forces(); // at this instant
   std::vector<std::size_t> touching;
   for (std::size_t q = 0; q < c.size(); ++q)
     if (c.touching[q]) touching.push_back(q);
@@ -67,11 +68,11 @@ void write_contact_network_vtp(const std::string& path, const engine::World& wor
       return world.settings().periodic.image(p.x[c.pairs[q].j] - p.x[c.pairs[q].i]);
     };
     scalars("Float64", "normal_force",
-            [&](std::size_t, std::size_t q) { return c.normal_force[q]; });
+            [&](std::size_t, std::size_t q) { return forces.normal_force[q]; });
     scalars("Float64", "tangential_force", [&](std::size_t, std::size_t q) {
       const Vec3 d = normal(q);
       const Vec3 e = (1.0 / norm(d)) * d;
-      const Vec3 f = c.force_on_j[q];
+      const Vec3 f = forces.force_on_j[q];
       return norm(f - dot(f, e) * e);
     });
     scalars("Float64", "overlap", [&](std::size_t, std::size_t q) {
@@ -80,7 +81,7 @@ void write_contact_network_vtp(const std::string& path, const engine::World& wor
     o.print("<DataArray type=\"Float64\" Name=\"force\" NumberOfComponents=\"3\" "
             "format=\"ascii\">\n");
     for (const std::size_t q : touching) {
-      const Vec3 f = c.force_on_j[q];
+      const Vec3 f = forces.force_on_j[q];
       o.print("{:.8g} {:.8g} {:.8g}\n", f.x, f.y, f.z);
     }
     o.print("</DataArray>\n");

@@ -28,13 +28,14 @@ TEST(PeriodicBox, PressLoadsBothPunchesAlikeAcrossThePeriodicSides) {
   // at the last rebuild: within a skin of it).
   const auto& p = w.particles;
   const auto& c = w.contacts();
+  const std::vector<Vec3> force_on_j = w.pair_forces().force_on_j;
   std::size_t across = 0;
   double szz = 0.0;
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (!c.touching[k]) continue;
     const Vec3 raw = p.x[c.pairs[k].j] - p.x[c.pairs[k].i];
     across += std::abs(raw.x) > 3e-3 || std::abs(raw.y) > 3e-3;
-    szz += c.force_on_j[k].z * w.settings().periodic.image(raw).z;
+    szz += force_on_j[k].z * w.settings().periodic.image(raw).z;
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_LE(std::abs(p.x[i].x), 3e-3 + model.simulation.skin);

@@ -27,37 +27,39 @@ TEST(ContactStore, ANewPairStartsFreshInTheReusedBuffers) {
   }
 }
 
-// The batched path keeps the torques of the pairs with a shared end only; each of a shared
+// The batched path keeps the results of the pairs with a shared end only; each of a shared
 // particle's pairs then has a row (its sum reads them all), and no other pair does.
-TEST(ContactStore, TorquesAreKeptOnlyForThePairsOfTheListedParticles) {
+TEST(ContactStore, ResultsAreKeptOnlyForThePairsOfTheListedParticles) {
   engine::ContactStore store;
   store.rebuild({{0, 1}, {1, 2}, {2, 3}, {3, 4}}, 5);
-  EXPECT_EQ(store.torque_rows(), engine::ContactStore::TorqueRows::none);
-  store.keep_torques_of({0, 0, 1, 0, 0}); // particle 2 is shared
-  EXPECT_EQ(store.torque_rows(), engine::ContactStore::TorqueRows::listed);
-  ASSERT_EQ(store.torque_i.size(), 2u);
-  EXPECT_EQ(store.torque_row[0], engine::ContactStore::kNoRow);
-  EXPECT_EQ(store.torque_row[1], 0u);
-  EXPECT_EQ(store.torque_row[2], 1u);
-  EXPECT_EQ(store.torque_row[3], engine::ContactStore::kNoRow);
-  store.force_on_j[2] = {1.0, 0.0, 0.0};
-  store.torque_i[1] = {0.0, 2.0, 0.0};
-  store.torque_j[1] = {0.0, 0.0, 3.0};
-  store.force_on_j[1] = {5.0, 0.0, 0.0};
-  store.torque_j[0] = {0.0, 7.0, 0.0};
+  EXPECT_EQ(store.result_rows(), engine::ContactStore::ResultRows::none);
+  store.keep_results_of({0, 0, 1, 0, 0}); // particle 2 is shared
+  EXPECT_EQ(store.result_rows(), engine::ContactStore::ResultRows::listed);
+  ASSERT_EQ(store.row_torque_i.size(), 2u);
+  ASSERT_EQ(store.row_force.size(), 2u);
+  EXPECT_EQ(store.result_row[0], engine::ContactStore::kNoRow);
+  EXPECT_EQ(store.result_row[1], 0u);
+  EXPECT_EQ(store.result_row[2], 1u);
+  EXPECT_EQ(store.result_row[3], engine::ContactStore::kNoRow);
+  store.row_force[1] = {1.0, 0.0, 0.0}; // pair 2
+  store.row_torque_i[1] = {0.0, 2.0, 0.0};
+  store.row_torque_j[1] = {0.0, 0.0, 3.0};
+  store.row_force[0] = {5.0, 0.0, 0.0}; // pair 1
+  store.row_torque_j[0] = {0.0, 7.0, 0.0};
   const engine::ContactStore::Sums sums = store.sums_of(2, {});
   EXPECT_EQ(sums.force.x, 5.0 - 1.0); // j of (1,2), i of (2,3)
   EXPECT_EQ(sums.torque.y, 7.0 + 2.0);
   store.clear_results(2);
-  EXPECT_EQ(store.torque_i[1].y, 0.0);
-  EXPECT_EQ(store.force_on_j[2].x, 0.0);
-  store.clear_results(3); // no row: only its force
+  EXPECT_EQ(store.row_torque_i[1].y, 0.0);
+  EXPECT_EQ(store.row_force[1].x, 0.0);
+  EXPECT_EQ(store.row_force[0].x, 5.0); // another pair's row is left
+  store.clear_results(3);               // no row: nothing to clear
   // The scalar path: every pair its own row, and a new list forgets the choice.
-  store.keep_every_torque();
-  ASSERT_EQ(store.torque_i.size(), 4u);
-  for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(store.torque_row[k], k);
+  store.keep_every_result();
+  ASSERT_EQ(store.row_torque_i.size(), 4u);
+  for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(store.result_row[k], k);
   store.rebuild({{0, 1}}, 5);
-  EXPECT_EQ(store.torque_rows(), engine::ContactStore::TorqueRows::none);
+  EXPECT_EQ(store.result_rows(), engine::ContactStore::ResultRows::none);
 }
 
 TEST(ContactStore, RebuildCarriesHistoryOfSurvivingPairs) {

@@ -130,7 +130,7 @@ TEST(Jkr, EngineKeepsABondedPairBeyondContactUntilItBreaks) {
     const double gap = norm(w.particles.x[1] - w.particles.x[0]) - 2 * r;
     if (w.touching_pairs() == 1 && gap > 0.0) {
       held_apart = true;
-      EXPECT_LT(w.contacts().normal_force[0], 0.0); // attractive across the gap
+      EXPECT_LT(w.pair_forces().normal_force[0], 0.0); // attractive across the gap
     }
     if (w.touching_pairs() == 0) {
       EXPECT_GT(gap, -dc * 0.99); // broke at the separation distance
