@@ -13,6 +13,7 @@
 
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
+#include "engine/pair_selection.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
@@ -269,33 +270,19 @@ void World::compute_pair_forces_batched() {
     for (std::size_t block = first_batch; block < end_batch; ++block) {
       done += static_cast<double>(batch_work_[block]);
       const std::size_t end = std::min(np, (block + 1) * PairBatch::kCapacity);
-      // Which pairs touch, without a branch on it (half the candidates do not: a branch would
-      // be mispredicted half the time); pairs that have just come apart are opened, their
-      // slots zeroed.
-      // (Two copies of the loop: a run-time test of cohesion in it cost 8 %.)
-      auto select = [&](auto holds_apart) {
-        std::size_t n = 0;
-        for (std::size_t k = block * PairBatch::kCapacity; k < end; ++k) {
-          const std::uint32_t i = c.pairs[k].i, j = c.pairs[k].j;
-          const Vec3 d = settings_.periodic.image(p.x[j] - p.x[i]);
-          const double rsum = p.radius[i] + p.radius[j];
-          // As the scalar path: NaN counts as touching, and a cohesive contact holds on apart.
-          bool now = !(norm2(d) >= rsum * rsum);
-          if constexpr (decltype(holds_apart)::value) now = now || c.touching[k] != 0;
-          batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
-          batch.ri[n] = p.radius[i], batch.rj[n] = p.radius[j];
-          slot[n] = static_cast<std::uint32_t>(k);
-          n += now ? 1 : 0;
-          if (!now & (c.touching[k] != 0)) {
-            c.touching[k] = 0;
-            c.state.clear(k);
-            c.clear_results(k);
-          }
-        }
-        return n;
-      };
+      // Which pairs touch (engine/pair_selection.hpp); pairs that have just come apart are
+      // opened, their slots zeroed.
       const std::uint64_t scan_start = clock ? stage_ticks() : 0;
-      const std::size_t n = cohesive ? select(std::true_type{}) : select(std::false_type{});
+      PairSelection selected;
+      select_touching(c, p, block * PairBatch::kCapacity, end, cohesive, settings_.periodic, batch,
+                      slot, selected);
+      for (std::size_t o = 0; o < selected.opened; ++o) {
+        const std::uint32_t k = selected.opened_slot[o];
+        c.touching[k] = 0;
+        c.state.clear(k);
+        c.clear_results(k);
+      }
+      const std::size_t n = selected.touching;
       if (clock) scan_ticks += static_cast<double>(stage_ticks() - scan_start);
       // The rest of the touching pairs' kinematics (and Hertz-Mindlin's springs).
       for (std::size_t q = 0; q < n; ++q) {

@@ -1,0 +1,153 @@
+#include "engine/pair_selection.hpp"
+
+#include <cstring>
+#include <immintrin.h>
+
+// GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
+// may be used uninitialised: they are by design, and masked off.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace tamp::engine {
+
+namespace {
+// How far ahead the positions are fetched: one batch of candidates, about the time the batch
+// ahead of them takes (a few hundred nanoseconds, more than a fetch from memory).
+constexpr std::size_t kLookahead = PairBatch::kCapacity;
+
+template <class T> void prefetch(const T* address) noexcept {
+  __builtin_prefetch(address, 0, 3);
+}
+
+// What the batch reads of a touching pair's second particle, and the force and torque it adds
+// to (its first particle's data comes in order, which the hardware prefetcher follows).
+void prefetch_second(const ParticleStore& p, std::uint32_t j) noexcept {
+  prefetch(p.v.data() + j);
+  prefetch(p.omega.data() + j);
+  prefetch(p.mass.data() + j);
+  prefetch(p.force.data() + j);
+  prefetch(p.torque.data() + j);
+}
+
+// (Two copies of the loop: a run-time test of cohesion in it cost 8 %.) Without prefetches: in
+// this loop they cost more than they saved at 10k (+6 to +10 %, against -4 % at 200k).
+template <bool kHoldsApart>
+void one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::size_t end,
+                const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
+                PairSelection& out) noexcept {
+  const PairIndex* pairs = c.pairs.data();
+  const Vec3* x = p.x.data();
+  const double* radius = p.radius.data();
+  std::size_t n = 0, opened = 0;
+  // Without a branch on the outcome (half the candidates do not touch: it would be mispredicted
+  // half the time): every candidate is written at position n, which advances only if it touches.
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+    const Vec3 d = periodic.image(x[j] - x[i]);
+    const double rsum = radius[i] + radius[j];
+    const bool was = c.touching[k] != 0;
+    bool now = !(norm2(d) >= rsum * rsum);
+    if constexpr (kHoldsApart) now = now || was;
+    batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
+    batch.ri[n] = radius[i], batch.rj[n] = radius[j];
+    slot[n] = static_cast<std::uint32_t>(k);
+    n += now ? 1 : 0;
+    if (!now & was) out.opened_slot[opened++] = static_cast<std::uint32_t>(k);
+  }
+  out.touching = n;
+  out.opened = opened;
+}
+} // namespace
+
+void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                                std::size_t end, bool holds_apart, const PeriodicXY& periodic,
+                                PairBatch& batch, std::uint32_t* slot,
+                                PairSelection& out) noexcept {
+  if (holds_apart)
+    one_by_one<true>(c, p, begin, end, periodic, batch, slot, out);
+  else
+    one_by_one<false>(c, p, begin, end, periodic, batch, slot, out);
+}
+
+// Eight candidates per step: a pair (i, j) is one 64-bit lane, i in its low half. The positions
+// are gathered as the doubles at 3i, 3i+1 and 3i+2 of the Vec3 array. Masked lanes past `end`
+// read nothing.
+[[gnu::target("avx512f")]] void select_touching_by_eight(const ContactStore& c,
+                                                         const ParticleStore& p, std::size_t begin,
+                                                         std::size_t end, bool holds_apart,
+                                                         PairBatch& batch, std::uint32_t* slot,
+                                                         PairSelection& out) noexcept {
+  static_assert(sizeof(PairIndex) == 8 && sizeof(Vec3) == 3 * sizeof(double));
+  const PairIndex* pairs = c.pairs.data();
+  const double* xs = &p.x.data()->x;
+  const double* radius = p.radius.data();
+  const std::size_t ahead_end = c.size() > kLookahead ? c.size() - kLookahead : 0;
+  const __m512i low = _mm512_set1_epi64(0xffffffffLL);
+  const __m512d zero = _mm512_setzero_pd();
+  std::size_t n = 0, opened = 0;
+  for (std::size_t k = begin; k < end; k += 8) {
+    for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
+      prefetch(p.x.data() + pairs[a + kLookahead].j);
+    const std::size_t left = end - k;
+    const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1u);
+    const __m512i ij = _mm512_maskz_loadu_epi64(lanes, pairs + k);
+    const __m512i i = _mm512_and_epi64(ij, low);
+    const __m512i j = _mm512_srli_epi64(ij, 32);
+    const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i, 1), i);
+    const __m512i j3 = _mm512_add_epi64(_mm512_slli_epi64(j, 1), j);
+    // (Spelled out: a lambda would not inherit the function's target.)
+    const __m512d dx = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, j3, xs, 8),
+                                     _mm512_mask_i64gather_pd(zero, lanes, i3, xs, 8));
+    const __m512d dy = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, j3, xs + 1, 8),
+                                     _mm512_mask_i64gather_pd(zero, lanes, i3, xs + 1, 8));
+    const __m512d dz = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, j3, xs + 2, 8),
+                                     _mm512_mask_i64gather_pd(zero, lanes, i3, xs + 2, 8));
+    const __m512d ri = _mm512_mask_i64gather_pd(zero, lanes, i, radius, 8);
+    const __m512d rj = _mm512_mask_i64gather_pd(zero, lanes, j, radius, 8);
+    // norm2 as dot(): (dx dx + dy dy) + dz dz; no fused multiply-adds (-ffp-contract=off).
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m512d rsum = _mm512_add_pd(ri, rj);
+    __mmask8 now =
+        _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ); // !(>=)
+    std::uint64_t flags = 0;
+    std::memcpy(&flags, c.touching.data() + k, left >= 8 ? 8 : left);
+    const __m512i was_v = _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(flags)));
+    const __mmask8 was = _mm512_mask_test_epi64_mask(lanes, was_v, was_v);
+    if (holds_apart) now = static_cast<__mmask8>(now | was);
+    const int count = __builtin_popcount(now);
+    const auto first = static_cast<__mmask8>((1u << count) - 1u);
+    _mm512_mask_storeu_pd(batch.dx + n, first, _mm512_maskz_compress_pd(now, dx));
+    _mm512_mask_storeu_pd(batch.dy + n, first, _mm512_maskz_compress_pd(now, dy));
+    _mm512_mask_storeu_pd(batch.dz + n, first, _mm512_maskz_compress_pd(now, dz));
+    _mm512_mask_storeu_pd(batch.ri + n, first, _mm512_maskz_compress_pd(now, ri));
+    _mm512_mask_storeu_pd(batch.rj + n, first, _mm512_maskz_compress_pd(now, rj));
+    for (unsigned m = now; m != 0; m &= m - 1) {
+      const auto kk = static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));
+      slot[n++] = kk;
+      prefetch_second(p, pairs[kk].j);
+    }
+    for (unsigned m = was & ~static_cast<unsigned>(now) & 0xffu; m != 0; m &= m - 1)
+      out.opened_slot[opened++] =
+          static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));
+  }
+  out.touching = n;
+  out.opened = opened;
+}
+
+bool avx512_scan_available() noexcept {
+  static const bool available = __builtin_cpu_supports("avx512f");
+  return available;
+}
+
+void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                     std::size_t end, bool holds_apart, const PeriodicXY& periodic,
+                     PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
+  if (!periodic.on() && avx512_scan_available())
+    select_touching_by_eight(c, p, begin, end, holds_apart, batch, slot, out);
+  else
+    select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
+}
+
+} // namespace tamp::engine

@@ -1,0 +1,45 @@
+#pragma once
+// The scan that starts each batch of the batched pair stage (World::compute_pair_forces_batched):
+// which candidate pairs of a block touch. Their separations, radii and slots go into the batch;
+// the pairs that touched at the last evaluation and no longer do are listed, for the caller to
+// open. With AVX-512 it takes eight candidates at a time (gathers, a compare, a compress), with
+// the same operations in the same order, so the same selection and the same bits, and it
+// prefetches what comes next: the positions of the candidates one batch ahead, and the velocities,
+// spins, masses, forces and torques of each touching pair's second particle, which the batch reads
+// and writes next (a 200k bed no longer fits the caches: -10 % of its run; 50k on two threads -5
+// to -15 %; 10k -1 to -3 %). Without AVX-512, and in a periodic box, it is the loop it was, one
+// candidate at a time.
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/contact_store.hpp"
+#include "engine/pair_batch.hpp"
+#include "engine/particle_store.hpp"
+
+namespace tamp::engine {
+
+struct PairSelection {
+  std::size_t touching = 0; // candidates selected into the batch, slots 0 .. touching-1
+  std::size_t opened = 0;   // candidates that touched and no longer do, in opened_slot
+  std::uint32_t opened_slot[PairBatch::kCapacity];
+};
+
+// Candidates begin .. end-1 of c (end - begin <= PairBatch::kCapacity): a candidate touches where
+// !(|x_j - x_i|^2 >= (r_i + r_j)^2) (so NaN counts as touching, as on the scalar path), or, with
+// `holds_apart` (a cohesive law), where it touched at the last evaluation. Fills batch.dx .. dz
+// (the nearest image in a periodic box), ri, rj and slot[] for the touching ones, in order.
+void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                     std::size_t end, bool holds_apart, const PeriodicXY& periodic,
+                     PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
+
+// The two ways of it, for the tests: one candidate at a time (any box), and eight at a time (no
+// periodic box; only where avx512_scan_available()).
+void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                                std::size_t end, bool holds_apart, const PeriodicXY& periodic,
+                                PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
+void select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                              std::size_t end, bool holds_apart, PairBatch& batch,
+                              std::uint32_t* slot, PairSelection& out) noexcept;
+bool avx512_scan_available() noexcept;
+
+} // namespace tamp::engine

@@ -1,0 +1,102 @@
+// The scan of candidate pairs (engine/pair_selection.hpp): eight at a time selects the same pairs,
+// with the same bits, as one at a time, for every block length, with touching flags, cohesion and
+// NaN positions.
+#include <cmath>
+#include <cstring>
+#include <gtest/gtest.h>
+#include <limits>
+#include <random>
+
+#include "engine/pair_selection.hpp"
+
+using namespace tamp;
+using namespace tamp::engine;
+
+namespace {
+
+struct Scene {
+  ParticleStore p;
+  ContactStore c;
+};
+
+// 40 spheres of radii 0.5-1.5 in a 6 x 6 x 6 box (about half the candidates touch), every pair a
+// candidate, a third of them touching at the "last evaluation"; sphere 7's position is NaN.
+Scene scene(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  const std::size_t n = 40;
+  for (std::size_t i = 0; i < n; ++i)
+    s.p.add(static_cast<std::int64_t>(i), {6 * u(rng), 6 * u(rng), 6 * u(rng)}, 0.5 + u(rng),
+            1000.0, 0);
+  s.p.x[7].y = std::numeric_limits<double>::quiet_NaN();
+  std::vector<PairIndex> pairs;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j) pairs.push_back({i, j});
+  s.c.rebuild(pairs, n);
+  for (std::size_t k = 0; k < s.c.size(); ++k) s.c.touching[k] = u(rng) < 0.33 ? 1 : 0;
+  return s;
+}
+
+void expect_same(const PairSelection& a, const PairBatch& ba, const std::uint32_t* sa,
+                 const PairSelection& b, const PairBatch& bb, const std::uint32_t* sb) {
+  ASSERT_EQ(a.touching, b.touching);
+  ASSERT_EQ(a.opened, b.opened);
+  for (std::size_t q = 0; q < a.touching; ++q) {
+    EXPECT_EQ(sa[q], sb[q]);
+    for (const auto member : {&PairBatch::dx, &PairBatch::dy, &PairBatch::dz, &PairBatch::ri,
+                              &PairBatch::rj}) // bit for bit, NaN included
+      EXPECT_EQ(std::memcmp(&(ba.*member)[q], &(bb.*member)[q], sizeof(double)), 0) << q;
+  }
+  for (std::size_t o = 0; o < a.opened; ++o) EXPECT_EQ(a.opened_slot[o], b.opened_slot[o]);
+}
+
+} // namespace
+
+TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
+  if (!avx512_scan_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  const PeriodicXY none;
+  std::size_t selected = 0, opened = 0, nan = 0;
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    const Scene s = scene(seed);
+    for (const bool holds_apart : {false, true})
+      for (std::size_t begin = 0; begin + 64 <= s.c.size(); begin += 61) // every offset mod 8
+        for (std::size_t length = 1; length <= PairBatch::kCapacity; ++length) {
+          PairBatch ba, bb;
+          std::uint32_t sa[PairBatch::kCapacity], sb[PairBatch::kCapacity];
+          PairSelection a, b;
+          select_touching_one_by_one(s.c, s.p, begin, begin + length, holds_apart, none, ba, sa, a);
+          select_touching_by_eight(s.c, s.p, begin, begin + length, holds_apart, bb, sb, b);
+          expect_same(a, ba, sa, b, bb, sb);
+          selected += a.touching, opened += a.opened;
+          for (std::size_t q = 0; q < a.touching; ++q) nan += std::isnan(ba.dy[q]) ? 1 : 0;
+        }
+  }
+  // The cases were there: touching and open pairs, opened ones and NaN positions.
+  EXPECT_GT(selected, 1000u);
+  EXPECT_GT(opened, 100u);
+  EXPECT_GT(nan, 10u);
+}
+
+TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
+  Scene s = scene(4);
+  // A pair far apart that touched at the last evaluation: open, unless the law holds it.
+  std::size_t k = 0;
+  while (!(norm2(s.p.x[s.c.pairs[k].j] - s.p.x[s.c.pairs[k].i]) > 16.0)) ++k;
+  s.c.touching[k] = 1;
+  const PeriodicXY none;
+  for (const bool eight : {false, true}) {
+    if (eight && !avx512_scan_available()) continue;
+    for (const bool holds_apart : {false, true}) {
+      PairBatch b;
+      std::uint32_t slot[PairBatch::kCapacity];
+      PairSelection out;
+      if (eight)
+        select_touching_by_eight(s.c, s.p, k, k + 1, holds_apart, b, slot, out);
+      else
+        select_touching_one_by_one(s.c, s.p, k, k + 1, holds_apart, none, b, slot, out);
+      EXPECT_EQ(out.touching, holds_apart ? 1u : 0u);
+      EXPECT_EQ(out.opened, holds_apart ? 0u : 1u);
+    }
+  }
+}
