@@ -22,7 +22,7 @@ struct ContactStore {
   // only for the pairs with an end shared between threads (the others' results go straight to
   // their particles). Pair k's results are row result_row[k] of row_force, row_torque_i and
   // row_torque_j, or kNoRow. Storing every pair's force and normal force at every step, only for
-  // the outputs, was 4-15 % of a dense die's run (their cache lines read and written back each
+  // the outputs, was 2-15 % of a dense die's run (their cache lines read and written back each
   // step); the outputs evaluate the forces when they are taken instead (World::pair_forces).
   static constexpr std::uint32_t kNoRow = 0xffffffffu; // result_row: the pair has no row
   std::vector<std::uint32_t> result_row;

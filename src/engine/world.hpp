@@ -80,7 +80,7 @@ public:
   // The force on j and the normal force of every candidate pair (zero for the open ones) in the
   // current state, for the outputs: each touching pair's law evaluated at the present positions,
   // velocities and histories, on a copy of its history and with dt = 0 (no history advances, and
-  // nothing of the world changes). The stepping does not store them: that was 4-15 % of a dense
+  // nothing of the world changes). The stepping does not store them: that was 2-15 % of a dense
   // die's run (engine/contact_store.hpp). They differ from the forces of the last step only by
   // the half kick of the velocities since (the damping) and round-off. Costs about one step's
   // pair evaluation; the same on every path and thread count.
