@@ -135,20 +135,24 @@ struct Storakers {
     double force, stiffness, pressure, radius;
   };
   static Loading loading(const Params& p, double r, double d) noexcept {
+    const double a = loading_radius(p, r, d);
     if (d < p.delta_e_ratio * r) {
-      const double a = std::sqrt(r * d);
       const double f = (4.0 / 3.0) * p.e_eff * a * d;
       return {f, 2.0 * p.e_eff * a, 1.5 * f / (M_PI * a * a), a}; // Hertz peak = 3/2 mean
     }
     const double m = 1.0 + 0.5 / p.alpha;
     const double f = M_PI * r * r * p.sim_prefactor * std::pow(d / r, m);
-    const double a2 = 2.0 * p.c2 * r * d;
-    return {f, m * f / d, f / (M_PI * a2), std::sqrt(a2)};
+    // (the mean pressure over a^2 as the similarity law gives it, not over the root's square)
+    return {f, m * f / d, f / (M_PI * plastic_radius2(p, r, d)), a};
   }
 
-  // The loading law's contact radius at overlap d > 0 (loading().radius, without its force).
+  // The loading law's contact radius at overlap d > 0: Hertz's sqrt(R d) below delta_e, the
+  // similarity law's sqrt(2 c^2 R d) above (loading().radius, without its force).
   static double loading_radius(const Params& p, double r, double d) noexcept {
-    return d < p.delta_e_ratio * r ? std::sqrt(r * d) : std::sqrt(2.0 * p.c2 * r * d);
+    return d < p.delta_e_ratio * r ? std::sqrt(r * d) : std::sqrt(plastic_radius2(p, r, d));
+  }
+  static double plastic_radius2(const Params& p, double r, double d) noexcept {
+    return 2.0 * p.c2 * r * d;
   }
 
   // A/R of the bond force -A s0 e(d~/R) (BondArea) for a contact loaded to delta_max; as a ratio,
