@@ -6,6 +6,8 @@
 #include "contact/effective.hpp"
 #include "core/rng.hpp"
 #include "engine/neighbour_search.hpp"
+#include "engine/normal_batch.hpp"
+#include "engine/pair_batch.hpp"
 
 using namespace tamp;
 
@@ -41,7 +43,83 @@ void run_law(benchmark::State& state, const contact::ContactModel& model) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(ks.size()));
 }
 
+// A batch of `count` touching pairs of 0.5 mm spheres at random overlaps up to 4 % of R*, random
+// velocities and spins, springs and (for the tabulated law) histories: half of them unloading.
+void fill_batch(engine::PairBatch& b, std::size_t count) {
+  Rng rng(2);
+  b.size = count;
+  for (std::size_t q = 0; q < count; ++q) {
+    const double overlap = rng.uniform(1e-7, 1e-5);
+    b.dx[q] = 0.0, b.dy[q] = 0.0, b.dz[q] = 1e-3 - overlap;
+    b.ri[q] = b.rj[q] = 5e-4;
+    b.mi[q] = b.mj[q] = 1.3e-6;
+    b.vix[q] = rng.uniform(-1e-3, 1e-3), b.viy[q] = rng.uniform(-1e-3, 1e-3), b.viz[q] = 0.0;
+    b.vjx[q] = rng.uniform(-1e-3, 1e-3), b.vjy[q] = rng.uniform(-1e-3, 1e-3), b.vjz[q] = 0.0;
+    b.wix[q] = b.wiy[q] = b.wiz[q] = b.wjx[q] = b.wjy[q] = b.wjz[q] = rng.uniform(-1.0, 1.0);
+    b.xix[q] = rng.uniform(-1e-7, 1e-7), b.xiy[q] = rng.uniform(-1e-7, 1e-7), b.xiz[q] = 0.0;
+    const double h_max = overlap * (rng.uniform() < 0.5 ? 1.0 : 1.05);
+    b.history[0][q] = h_max;
+    b.history[1][q] = 5e3 * h_max;
+    b.history[2][q] = std::sqrt(2.0 * 1.43 * 2.5e-4 * h_max);
+  }
+}
+
+std::shared_ptr<contact::ContactTable> linear_table(int segments) {
+  auto table = std::make_shared<contact::ContactTable>();
+  table->table_radius = 2.5e-4;
+  for (int k = 0; k <= segments; ++k) {
+    const double h = 0.6 * table->table_radius * k / segments;
+    table->overlap.push_back(h);
+    table->force.push_back(5e3 * h);
+    table->radius.push_back(std::sqrt(2.0 * 1.43 * table->table_radius * h));
+  }
+  return table;
+}
+
 } // namespace
+
+// The engine's batched kernels on one batch (as the pair loop calls them, per 64 candidates):
+// Hertz-Mindlin's whole-law kernel against the kinematics, the tabulated law's normal part and the
+// springs, at batch sizes the die runs see (arg: touching pairs in the batch).
+static void BM_HertzMindlinBatch(benchmark::State& state) {
+  const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
+  contact::HertzMindlin::Params p;
+  p.e_eff = contact::effective_youngs_modulus(m, m);
+  p.g_eff = contact::effective_shear_modulus(m, m);
+  p.beta = contact::damping_beta(0.5);
+  p.friction = 0.5;
+  engine::PairBatch b;
+  fill_batch(b, static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    engine::evaluate_hertz_mindlin_batch(p, 2.5e-6, b);
+    benchmark::DoNotOptimize(b.fx[0]);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_HertzMindlinBatch)->Arg(16)->Arg(32)->Arg(64);
+
+static void BM_TabulatedBatch(benchmark::State& state) {
+  contact::Tabulated::Params p;
+  p.table = linear_table(60);
+  p.e_eff = 5.5e7;
+  p.contact_pressure = 5e3 / (M_PI * 2.0 * 1.43 * 2.5e-4);
+  p.kt = 1e3;
+  p.friction = 0.5;
+  engine::PairBatch b;
+  fill_batch(b, static_cast<std::size_t>(state.range(0)));
+  double history[engine::PairBatch::kHistoryValues][engine::PairBatch::kCapacity];
+  std::copy(&b.history[0][0], &b.history[0][0] + sizeof(history) / sizeof(double), &history[0][0]);
+  for (auto _ : state) {
+    // (the histories as drawn at each iteration: half the contacts stay on the unloading curve)
+    std::copy(&history[0][0], &history[0][0] + sizeof(history) / sizeof(double), &b.history[0][0]);
+    engine::compute_batch_kinematics(b);
+    engine::evaluate_tabulated_normal_batch(p, b);
+    engine::finish_tangential_batch(2.5e-6, p.coulomb_limit, false, b);
+    benchmark::DoNotOptimize(b.fx[0]);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_TabulatedBatch)->Arg(16)->Arg(32)->Arg(64);
 
 static void BM_HertzMindlinEvaluate(benchmark::State& state) {
   const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
@@ -111,16 +189,8 @@ static void BM_StorakersEvaluate(benchmark::State& state) {
 BENCHMARK(BM_StorakersEvaluate);
 
 static void BM_TabulatedEvaluate(benchmark::State& state) {
-  auto table = std::make_shared<contact::ContactTable>();
-  table->table_radius = 2.5e-4;
-  for (int k = 0; k <= 300; ++k) { // "a few hundred points" (seed 004)
-    const double h = 0.6 * table->table_radius * k / 300.0;
-    table->overlap.push_back(h);
-    table->force.push_back(5e3 * h);
-    table->radius.push_back(std::sqrt(2.0 * 1.43 * table->table_radius * h));
-  }
   contact::Tabulated::Params p;
-  p.table = std::move(table);
+  p.table = linear_table(300); // "a few hundred points" (seed 004)
   p.e_eff = 5.5e7;
   p.contact_pressure = 5e3 / (M_PI * 2.0 * 1.43 * 2.5e-4);
   p.kt = 1e3;

@@ -29,6 +29,7 @@
 
 #include "contact/kinematics.hpp"
 #include "contact/tangential/spring.hpp"
+#include "core/arc_cosine.hpp"
 
 namespace tamp::contact {
 
@@ -104,6 +105,12 @@ struct Tabulated {
   }
 };
 
+// Mesarovic-Johnson's unloading force at h_u/h_u* = `ratio` < 1 and a/a0 = c, from the force F0 at
+// h_max (the batched normal part, engine/normal_batch.cpp, calls it too: the same bits).
+inline double unloading_force(double f0, double ratio, double c) noexcept {
+  return 2.0 * f0 / M_PI * (arc_cosine(ratio) - c * ratio);
+}
+
 // Requires k.overlap > 0.
 template <class Spring = SpringNow>
 inline std::pair<ContactForce, Tabulated::State>
@@ -123,9 +130,10 @@ evaluate(const Tabulated::Params& p, const Tabulated::State& s, const Kinematics
     const double hu_star = 2.0 * p.contact_pressure * s.a0 / p.e_eff; // 4 p0 a0 (1-nu^2)/E
     const double ratio = (s.h_max - h) / hu_star;                     // h_u/h_u*
     if (ratio < 1.0) {
+      // asin(a/a0) = acos(h_u/h_u*) and sqrt(1 - (a/a0)^2) = h_u/h_u*: the same force, better
+      // conditioned as a -> a0 (asin's slope diverges at 1), and vectorisable (arc_cosine).
       const double c = std::sqrt(1.0 - ratio * ratio); // a/a0
-      const double sq = std::sqrt(1.0 - c * c);        // = ratio
-      fn = 2.0 * s.f0 / M_PI * (std::asin(c) - c * sq);
+      fn = unloading_force(s.f0, ratio, c);
       stiffness = 4.0 * s.f0 * c / (M_PI * hu_star); // dF/dh = (dF/dc)(dc/dh)
     } else {
       fn = 0.0, stiffness = 0.0; // open: the residual overlap h_max - h_u*

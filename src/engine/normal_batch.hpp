@@ -9,6 +9,7 @@
 // fused multiply-adds, so the bits are the law's own (tests/unit/normal_batch_test.cpp, and the
 // die's fast-path tests).
 #include "contact/luding.hpp"
+#include "contact/tabulated.hpp"
 #include "engine/pair_batch.hpp"
 
 namespace tamp::engine {
@@ -17,5 +18,13 @@ namespace tamp::engine {
 // delta_max on the way in and the new one on the way out; fn, kt, ct and limit are set for
 // finish_tangential_batch.
 void evaluate_luding_normal_batch(const contact::Luding::Params& params, PairBatch& batch) noexcept;
+
+// The FE-tabulated law with Mesarovic-Johnson unloading (contact/tabulated.hpp): batch.history
+// holds each contact's h_max, F0 = F_tab(h_max) and a0 = a_tab(h_max), updated where the contact
+// loads; fn, kt, ct and limit are set for finish_tangential_batch. The table's search is
+// std::upper_bound's, found branch-free: every contact's search halves the same table, so each
+// halving is one pass over the batch (a gather per contact).
+void evaluate_tabulated_normal_batch(const contact::Tabulated::Params& params,
+                                     PairBatch& batch) noexcept;
 
 } // namespace tamp::engine

@@ -4,13 +4,12 @@
 //
 // Three kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
 // for every other law, whose normal force the engine then takes from a batched normal part
-// (engine/normal_batch.hpp: Luding) or contact by contact from the law's own function; and the
-// tangential springs, forces and torques of those laws.
-// All three are written branch-free: every operation is the scalar path's
-// (World::compute_pair_forces, the laws' evaluate(), tangential_spring()), in the same order and
-// without contraction into fused multiply-adds, so a batch gives the scalar path's bits exactly
-// (tests/unit/ pair_batch_test.cpp, and the die benchmark's punch force). The scalar path stays the
-// reference.
+// (engine/normal_batch.hpp: Luding, tabulated) or contact by contact from the law's own function;
+// and the tangential springs, forces and torques of those laws. All three are written branch-free:
+// every operation is the scalar path's (World::compute_pair_forces, the laws' evaluate(),
+// tangential_spring()), in the same order and without contraction into fused multiply-adds, so a
+// batch gives the scalar path's bits exactly (tests/unit/ pair_batch_test.cpp, and the die
+// benchmark's punch force). The scalar path stays the reference.
 #include <cstddef>
 #include <cstdint>
 
@@ -50,9 +49,10 @@ struct PairBatch {
   // In, for finish_tangential_batch: each contact's spring stiffness, damping and Coulomb limit
   // as its law set them (with fn, the law's normal force, and the spring in xi).
   alignas(64) double kt[kCapacity], ct[kCapacity], limit[kCapacity];
-  // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history value
-  // (Luding: the largest overlap).
-  alignas(64) double history[kCapacity];
+  // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history values
+  // (Luding: [0] the largest overlap; the tabulated law: [0] h_max, [1] F0, [2] a0).
+  static constexpr std::size_t kHistoryValues = 3;
+  alignas(64) double history[kHistoryValues][kCapacity];
 };
 
 // Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,

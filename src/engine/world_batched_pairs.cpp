@@ -3,6 +3,7 @@
 // batched kinematics and the law's own function, and added to the particles as each thread goes.
 // The results are the scalar path's (world.cpp), bit for bit.
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <new>
 #include <omp.h>
@@ -55,6 +56,30 @@ contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) 
   return kin;
 }
 
+// A batched normal part's inputs (engine/normal_batch.hpp) from the contacts' slots: the spring
+// (the State's first three words) and the law's history values at the given byte offsets of its
+// State.
+template <std::size_t N>
+void load_spring_and_history(const std::array<std::size_t, N>& offsets, const std::uint32_t* slot,
+                             const ContactStore& c, PairBatch& b) noexcept {
+  static_assert(N <= PairBatch::kHistoryValues);
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const double* s = c.state[slot[q]];
+    b.xix[q] = s[0], b.xiy[q] = s[1], b.xiz[q] = s[2];
+    for (std::size_t v = 0; v < N; ++v) b.history[v][q] = s[offsets[v] / sizeof(double)];
+  }
+}
+
+// And the history values back, as the normal part left them (the springs are stored later).
+template <std::size_t N>
+void store_history(const std::array<std::size_t, N>& offsets, const std::uint32_t* slot,
+                   ContactStore& c, const PairBatch& b) noexcept {
+  for (std::size_t q = 0; q < b.size; ++q) {
+    double* s = c.state[slot[q]];
+    for (std::size_t v = 0; v < N; ++v) s[offsets[v] / sizeof(double)] = b.history[v][q];
+  }
+}
+
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
 // output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
 // was pulled beyond its range (it gets no force). The tangential springs are computed for the
@@ -82,17 +107,19 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   };
   if constexpr (std::is_same_v<Params, contact::Luding::Params>) {
     // The whole normal part in one vectorised pass (1.7x Hertz-Mindlin's touching work before).
-    constexpr std::size_t kDeltaMax = offsetof(State, delta_max) / sizeof(double);
-    for (std::size_t q = 0; q < b.size; ++q) {
-      const double* s = c.state[slot[q]];
-      b.xix[q] = s[0], b.xiy[q] = s[1], b.xiz[q] = s[2];
-      b.history[q] = s[kDeltaMax];
-    }
+    constexpr std::array kHistory = {offsetof(State, delta_max)};
+    load_spring_and_history(kHistory, slot, c, b);
     evaluate_luding_normal_batch(params, b);
-    for (std::size_t q = 0; q < b.size; ++q) {
-      c.state[slot[q]][kDeltaMax] = b.history[q];
-      opened[q] = 0; // Luding's contacts act in contact only
-    }
+    store_history(kHistory, slot, c, b);
+    std::fill_n(opened, b.size, std::uint8_t{0}); // Luding's contacts act in contact only
+  } else if constexpr (std::is_same_v<Params, contact::Tabulated::Params>) {
+    // Likewise (its touching work was 2.3x Hertz-Mindlin's, contact by contact).
+    constexpr std::array kHistory = {offsetof(State, h_max), offsetof(State, f0),
+                                     offsetof(State, a0)};
+    load_spring_and_history(kHistory, slot, c, b);
+    evaluate_tabulated_normal_batch(params, b);
+    store_history(kHistory, slot, c, b);
+    std::fill_n(opened, b.size, std::uint8_t{0}); // no bonds: contacts act in contact only
   } else if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
     // EEPA's usual exponents at compile time (Hertz-like 3/2, linear 1): 16 % off its die
     // benchmark.

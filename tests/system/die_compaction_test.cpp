@@ -315,6 +315,26 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForStorakers) {
   expect_fast_paths_give_the_reference_bits(model);
 }
 
+// The FE-tabulated law in its batched normal part (the table's search, Mesarovic-Johnson
+// unloading): a linear table of 5 kN/m at R* = 0.25 mm, 41 rows, and a yield stress that gives an
+// unloading range h_u* of about half the overlap. (Release only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForTabulated) {
+  const fs::path table = fs::path(testing::TempDir()) / "tamp_fast_table.csv";
+  {
+    std::ofstream out(table);
+    out << "overlap_m,force_N,contact_radius_m\n";
+    for (int k = 0; k <= 40; ++k) {
+      const double h = 2.5e-6 * k;
+      out << h << "," << 5e3 * h << "," << std::sqrt(2.0 * 1.43 * 2.5e-4 * h) << "\n";
+    }
+  }
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
+      "normal = \"tabulated\"\nfriction = 0.5\nrolling_friction = 0.0\n"
+      "tabulated = { table = \"" +
+          table.string() + "\", table_radius = \"0.25 mm\", tangential_stiffness = \"2 kN/m\" }",
+      "tamp_fast_tabulated.toml", "yield_stress = \"0.2 MPa\""));
+}
+
 // EEPA in seed 003's linear form: k1 and a constant k_adh given, the adhesive branch reached.
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForLinearEepa) {
   expect_fast_paths_give_the_reference_bits(case_with_pair_law(

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "contact/luding.hpp"
+#include "contact/tabulated.hpp"
 #include "core/rng.hpp"
 #include "engine/normal_batch.hpp"
 #include "support/same_bits.hpp"
 
 using namespace tamp;
 using contact::Luding;
+using contact::Tabulated;
 using test::same_bits;
 
 namespace {
@@ -63,14 +65,14 @@ void check_luding(const Luding::Params& p, std::uint64_t seed) {
         kind < 0.15 ? 0.0 : rng.uniform(0.0, kind < 0.4 ? k.overlap : 2.0 * reach);
     b.overlap[q] = k.overlap, b.overlap_rate[q] = k.overlap_rate;
     b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
-    b.history[q] = states[q].delta_max;
+    b.history[0][q] = states[q].delta_max;
   }
   engine::evaluate_luding_normal_batch(p, b);
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
     SpringInputs in;
     const auto [f, next] = contact::evaluate(p, states[q], kins[q], RecordSpring{&in});
-    const double got[] = {b.fn[q], b.kt[q], b.ct[q], b.limit[q], b.history[q]};
+    const double got[] = {b.fn[q], b.kt[q], b.ct[q], b.limit[q], b.history[0][q]};
     const double want[] = {f.normal, in.kt, in.ct, in.limit, next.delta_max};
     for (std::size_t v = 0; v < std::size(got); ++v)
       EXPECT_TRUE(same_bits(got[v], want[v]))
@@ -87,7 +89,95 @@ void check_luding(const Luding::Params& p, std::uint64_t seed) {
   EXPECT_GT(branches[kHardened], 0) << "no contact past delta*_max drawn";
 }
 
+// A similarity-form table (seed 004 eq. 2: F ~ h (1 + 2 x^2), a^2 = 2 c^2 R h) of `rows` rows up to
+// h = 0.3 R*, unevenly spaced, for the pair R* = 50 um.
+Tabulated::Params tabulated(std::size_t rows) {
+  auto t = std::make_shared<contact::ContactTable>();
+  t->table_radius = 50e-6;
+  for (std::size_t k = 0; k < rows; ++k) {
+    const double x = 0.3 * std::pow(static_cast<double>(k) / static_cast<double>(rows - 1), 1.5);
+    const double h = x * t->table_radius;
+    t->overlap.push_back(h);
+    t->force.push_back(5.6 * M_PI * 1.43 * 5.8e6 * t->table_radius * h * (1.0 + 2.0 * x * x));
+    t->radius.push_back(std::sqrt(2.0 * 1.43 * t->table_radius * h));
+  }
+  Tabulated::Params p;
+  p.table = std::move(t);
+  p.e_eff = 3.14e9;
+  p.contact_pressure = 2.8 * 5.8e6;
+  p.kt = 1e4;
+  p.friction = 0.58;
+  return p;
+}
+
+// Which part of the law contact q is on.
+enum TabulatedBranch { kLoading, kPastTheTable, kUnloading, kOpen, kAtHmax };
+
+void check_tabulated(const Tabulated::Params& p, std::uint64_t seed) {
+  Rng rng(seed);
+  engine::PairBatch b;
+  b.size = 61;
+  std::vector<Tabulated::State> states(b.size);
+  std::vector<contact::Kinematics> kins(b.size);
+  for (std::size_t q = 0; q < b.size; ++q) {
+    contact::Kinematics& k = kins[q];
+    k.r_eff = rng.uniform(20e-6, 80e-6); // scaled from the table's 50 um
+    k.m_eff = rng.uniform(1e-9, 1e-8);
+    k.normal = {0, 0, 1};
+    k.dt = 1e-8;
+    // a history reached on an earlier loading, at up to 0.4 R* (past the table's 0.3 R*)
+    const double kind = rng.uniform();
+    Tabulated::State& s = states[q];
+    if (kind > 0.15) {
+      s.h_max = rng.uniform(0.0, 0.4) * k.r_eff;
+      const auto pt = p.table->at(s.h_max / (k.r_eff / p.table->table_radius));
+      const double scale = k.r_eff / p.table->table_radius;
+      s.f0 = pt.force * scale * scale, s.a0 = pt.radius * scale;
+    }
+    const double hu_star = 2.0 * p.contact_pressure * s.a0 / p.e_eff;
+    // loading past h_max, exactly at it, on the unloading curve, or beyond it (open)
+    k.overlap = kind < 0.4    ? s.h_max + rng.uniform(0.0, 0.05) * k.r_eff
+                : kind < 0.5  ? s.h_max
+                : kind < 0.85 ? s.h_max - rng.uniform() * std::min(hu_star, s.h_max)
+                              : std::max(s.h_max - hu_star * rng.uniform(1.0, 1.5), 1e-9);
+    if (k.overlap <= 0.0) k.overlap = 1e-9;
+    b.overlap[q] = k.overlap;
+    b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+    b.history[0][q] = s.h_max, b.history[1][q] = s.f0, b.history[2][q] = s.a0;
+  }
+  engine::evaluate_tabulated_normal_batch(p, b);
+  int branches[5] = {};
+  for (std::size_t q = 0; q < b.size; ++q) {
+    SpringInputs in;
+    const Tabulated::State& s = states[q];
+    const auto [f, next] = contact::evaluate(p, s, kins[q], RecordSpring{&in});
+    const double got[] = {b.fn[q],         b.kt[q],         b.ct[q],        b.limit[q],
+                          b.history[0][q], b.history[1][q], b.history[2][q]};
+    const double want[] = {f.normal, in.kt, in.ct, in.limit, next.h_max, next.f0, next.a0};
+    for (std::size_t v = 0; v < std::size(got); ++v)
+      EXPECT_TRUE(same_bits(got[v], want[v]))
+          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    const double h = kins[q].overlap, scaled = h / (kins[q].r_eff / p.table->table_radius);
+    if (h == s.h_max)
+      ++branches[kAtHmax];
+    else if (h > s.h_max)
+      ++branches[scaled > p.table->overlap.back() ? kPastTheTable : kLoading];
+    else
+      ++branches[f.normal > 0.0 ? kUnloading : kOpen];
+  }
+  EXPECT_GT(branches[kLoading], 0) << "no loading within the table drawn";
+  EXPECT_GT(branches[kPastTheTable], 0) << "no loading past the table's end drawn";
+  EXPECT_GT(branches[kUnloading], 0) << "no contact on the unloading curve drawn";
+  EXPECT_GT(branches[kOpen], 0) << "no contact beyond h_u* drawn";
+  EXPECT_GT(branches[kAtHmax], 0) << "no contact exactly at h_max drawn";
+}
+
 } // namespace
+
+TEST(NormalBatch, TabulatedGivesTheLawsBitsOnEveryBranch) {
+  for (const std::size_t rows : {2, 3, 6, 61, 300}) // one halving and several, odd and even
+    check_tabulated(tabulated(rows), 30 + rows);
+}
 
 TEST(NormalBatch, LudingGivesTheLawsBitsOnEveryBranch) {
   for (const bool hardens : {true, false}) {
