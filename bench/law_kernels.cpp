@@ -2,6 +2,7 @@
 // Run: build/release/bench/tamp_microbench
 #include <benchmark/benchmark.h>
 
+#include "cli/peer_benchmark.hpp"
 #include "contact/contact_model.hpp"
 #include "contact/effective.hpp"
 #include "core/rng.hpp"
@@ -64,30 +65,13 @@ void fill_batch(engine::PairBatch& b, std::size_t count) {
   }
 }
 
-std::shared_ptr<contact::ContactTable> linear_table(int segments) {
-  auto table = std::make_shared<contact::ContactTable>();
-  table->table_radius = 2.5e-4;
-  for (int k = 0; k <= segments; ++k) {
-    const double h = 0.6 * table->table_radius * k / segments;
-    table->overlap.push_back(h);
-    table->force.push_back(5e3 * h);
-    table->radius.push_back(std::sqrt(2.0 * 1.43 * table->table_radius * h));
-  }
-  return table;
-}
-
 } // namespace
 
 // The engine's batched kernels on one batch (as the pair loop calls them, per 64 candidates):
 // Hertz-Mindlin's whole-law kernel against the kinematics, the tabulated law's normal part and the
 // springs, at batch sizes the die runs see (arg: touching pairs in the batch).
 static void BM_HertzMindlinBatch(benchmark::State& state) {
-  const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
-  contact::HertzMindlin::Params p;
-  p.e_eff = contact::effective_youngs_modulus(m, m);
-  p.g_eff = contact::effective_shear_modulus(m, m);
-  p.beta = contact::damping_beta(0.5);
-  p.friction = 0.5;
+  const contact::HertzMindlin::Params p = cli::peers_hertz_mindlin();
   engine::PairBatch b;
   fill_batch(b, static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
@@ -99,12 +83,7 @@ static void BM_HertzMindlinBatch(benchmark::State& state) {
 BENCHMARK(BM_HertzMindlinBatch)->Arg(16)->Arg(32)->Arg(64);
 
 static void BM_TabulatedBatch(benchmark::State& state) {
-  contact::Tabulated::Params p;
-  p.table = linear_table(60);
-  p.e_eff = 5.5e7;
-  p.contact_pressure = 5e3 / (M_PI * 2.0 * 1.43 * 2.5e-4);
-  p.kt = 1e3;
-  p.friction = 0.5;
+  const contact::Tabulated::Params p = cli::benchmark_tabulated(60); // `tamp bench --law`'s
   engine::PairBatch b;
   fill_batch(b, static_cast<std::size_t>(state.range(0)));
   double history[engine::PairBatch::kHistoryValues][engine::PairBatch::kCapacity];
@@ -122,13 +101,7 @@ static void BM_TabulatedBatch(benchmark::State& state) {
 BENCHMARK(BM_TabulatedBatch)->Arg(16)->Arg(32)->Arg(64);
 
 static void BM_HertzMindlinEvaluate(benchmark::State& state) {
-  const contact::ElasticMaterial m{1e8, 0.3, 2500.0};
-  contact::HertzMindlin::Params p;
-  p.e_eff = contact::effective_youngs_modulus(m, m);
-  p.g_eff = contact::effective_shear_modulus(m, m);
-  p.beta = contact::damping_beta(0.5);
-  p.friction = 0.5;
-  run_law(state, {p, 0.0});
+  run_law(state, {cli::peers_hertz_mindlin(), 0.0});
 }
 BENCHMARK(BM_HertzMindlinEvaluate);
 
@@ -189,13 +162,7 @@ static void BM_StorakersEvaluate(benchmark::State& state) {
 BENCHMARK(BM_StorakersEvaluate);
 
 static void BM_TabulatedEvaluate(benchmark::State& state) {
-  contact::Tabulated::Params p;
-  p.table = linear_table(300); // "a few hundred points" (seed 004)
-  p.e_eff = 5.5e7;
-  p.contact_pressure = 5e3 / (M_PI * 2.0 * 1.43 * 2.5e-4);
-  p.kt = 1e3;
-  p.friction = 0.5;
-  run_law(state, {p, 0.0});
+  run_law(state, {cli::benchmark_tabulated(300), 0.0}); // "a few hundred points" (seed 004)
 }
 BENCHMARK(BM_TabulatedEvaluate);
 

@@ -38,6 +38,36 @@ std::map<std::string, double> read_vars(const std::string& path) {
 
 } // namespace
 
+contact::HertzMindlin::Params peers_hertz_mindlin() {
+  const contact::ElasticMaterial glass{1.0e8, 0.3, 2500.0};
+  contact::HertzMindlin::Params hm;
+  hm.e_eff = contact::effective_youngs_modulus(glass, glass);
+  hm.g_eff = contact::effective_shear_modulus(glass, glass);
+  hm.beta = contact::damping_beta(0.5);
+  hm.friction = 0.5;
+  hm.coulomb_limit = contact::CoulombLimit::spring;
+  return hm;
+}
+
+contact::Tabulated::Params benchmark_tabulated(int segments) {
+  auto table = std::make_shared<contact::ContactTable>();
+  table->table_radius = 2.5e-4;
+  for (int k = 0; k <= segments; ++k) {
+    const double h = 0.6 * table->table_radius * k / segments;
+    table->overlap.push_back(h);
+    table->force.push_back(5e3 * h);
+    table->radius.push_back(std::sqrt(2.0 * 1.43 * table->table_radius * h));
+  }
+  contact::Tabulated::Params tb;
+  tb.table = std::move(table);
+  tb.e_eff = peers_hertz_mindlin().e_eff;
+  tb.contact_pressure = 5e3 / (M_PI * 2.0 * 1.43 * 2.5e-4);
+  tb.kt = 1e3;
+  tb.friction = 0.5;
+  tb.coulomb_limit = contact::CoulombLimit::spring;
+  return tb;
+}
+
 BenchResult run_peer_benchmark(const BenchOptions& o) {
   omp_set_num_threads(o.threads);
   const auto vars = read_vars(o.pack + ".vars");
@@ -48,11 +78,7 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   // The peers' case: E = 1e8 Pa, nu = 0.3, rho = 2500 kg/m^3, e = 0.5, mu = 0.5, same material for
   // particles and walls, dt = 2.5e-6 s, skin 0.1 mm, gravity 9.81 m/s^2 along -z.
   const contact::ElasticMaterial glass{1.0e8, 0.3, 2500.0};
-  contact::HertzMindlin::Params hm;
-  hm.e_eff = contact::effective_youngs_modulus(glass, glass);
-  hm.g_eff = contact::effective_shear_modulus(glass, glass);
-  hm.beta = contact::damping_beta(0.5);
-  hm.friction = 0.5;
+  contact::HertzMindlin::Params hm = peers_hertz_mindlin();
   hm.coulomb_limit =
       o.coulomb_limit == "total" ? contact::CoulombLimit::total : contact::CoulombLimit::spring;
   engine::EngineSettings settings;
@@ -114,22 +140,7 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
     st.derive();
     law = st;
   } else if (o.law == "tabulated") {
-    // A linear 61-row table of stiffness 5 kN/m at R* = 0.25 mm with a^2 = 2 c^2 R* h, c^2 = 1.43,
-    // and p0 its mean pressure; stick-slip with k_T = 1 kN/m.
-    auto table = std::make_shared<contact::ContactTable>();
-    table->table_radius = 2.5e-4;
-    for (int k = 0; k <= 60; ++k) {
-      const double h = 0.6 * table->table_radius * k / 60.0;
-      table->overlap.push_back(h);
-      table->force.push_back(5e3 * h);
-      table->radius.push_back(std::sqrt(2.0 * 1.43 * table->table_radius * h));
-    }
-    contact::Tabulated::Params tb;
-    tb.table = std::move(table);
-    tb.e_eff = hm.e_eff;
-    tb.contact_pressure = 5e3 / (M_PI * 2.0 * 1.43 * 2.5e-4);
-    tb.kt = 1e3;
-    tb.friction = hm.friction;
+    contact::Tabulated::Params tb = benchmark_tabulated(60);
     tb.coulomb_limit = hm.coulomb_limit;
     law = tb;
   }

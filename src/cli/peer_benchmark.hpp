@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <string>
 
+#include "contact/hertz_mindlin.hpp"
+#include "contact/tabulated.hpp"
+
 namespace tamp::cli {
 
 struct BenchOptions {
@@ -40,5 +43,14 @@ struct BenchResult {
 };
 
 BenchResult run_peer_benchmark(const BenchOptions& options);
+
+// The peers' law: Hertz-Mindlin of E = 1e8 Pa, nu = 0.3 spheres, restitution 0.5, friction 0.5
+// (LIGGGHTS' Coulomb limit on the spring).
+contact::HertzMindlin::Params peers_hertz_mindlin();
+
+// The tabulated law `--law tabulated` puts in its place: a linear table of `segments` equal
+// segments up to 0.6 R* of stiffness 5 kN/m at R* = 0.25 mm, with a^2 = 2 c^2 R* h (c^2 = 1.43) and
+// p0 its mean pressure; stick-slip with k_T = 1 kN/m, friction 0.5.
+contact::Tabulated::Params benchmark_tabulated(int segments);
 
 } // namespace tamp::cli
