@@ -15,6 +15,7 @@ namespace tamp::engine {
 namespace {
 
 using contact::DampingStiffness;
+using contact::Eepa;
 using contact::Luding;
 using contact::Tabulated;
 
@@ -51,6 +52,79 @@ template <DampingStiffness Damping>
     b.ct[q] = two_beta * std::sqrt(m_eff * kt);
     b.limit[q] = friction * std::max(f_hys + kc * d, 0.0);
     b.history[0][q] = delta_max;
+  }
+}
+
+// contact/eepa.hpp's evaluate() at n = chi = 3/2 up to its spring, in two vectorised passes around
+// the cube roots: pow_n(x, 3/2) = x sqrt(x), root_n(x, 3/2) = cbrt(x^2), as the law's
+// FixedExponents fold them. Products of factors that do not depend on the contact are taken out
+// of the loop only where the law multiplies them first.
+[[gnu::always_inline]] inline void eepa_hertzian_pass(const Eepa::Params& p,
+                                                      PairBatch& b) noexcept {
+  using contact::eepa_detail::pow_n;
+  using contact::eepa_detail::root_n;
+  constexpr double n = 1.5, chi = 1.5;
+  const bool k1_given = p.k1 > 0.0, energy = p.surface_energy > 0.0;
+  const bool tangent = p.damping == contact::EepaDamping::tangent;
+  const double k1_fixed = p.k1, k1_factor = (4.0 / 3.0) * p.e_eff; // Params::k1_for
+  const double one_minus_lp = 1.0 - p.lambda_p, root_lp = root_n(p.lambda_p, n);
+  const double reach_factor = 1.5 * M_PI * p.surface_energy;
+  const double k_adh_default = p.k_adh, f0 = p.f0, friction = p.friction;
+  const double two_beta = 2.0 * p.beta, mt_n = p.mt * n;
+  const std::size_t count = b.size;
+  double* const delta_max = b.history[0];
+  double* const delta_p = b.history[1];
+  double* const k_adh = b.history[2];
+  // Per contact for the cube roots: their argument, the virgin contact's reach, and which (0:
+  // none, 1: the virgin contact's adhesive stiffness, 2: the adhesive contact's plastic overlap).
+  alignas(64) double root_arg[PairBatch::kCapacity], reach_of[PairBatch::kCapacity];
+  alignas(64) double f_hys_of[PairBatch::kCapacity], root_kind[PairBatch::kCapacity];
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const double d = b.overlap[q], sd = std::sqrt(d);
+    const double k1 = k1_given ? k1_fixed : k1_factor * std::sqrt(b.r_eff[q]);
+    const double k2 = k1 / one_minus_lp;
+    const double dn = d * sd; // = pow_n(d, chi) too
+    const double ka = k_adh[q] == 0.0 && !energy ? k_adh_default : k_adh[q];
+    const double f_load = k1 * dn;
+    const double dp = delta_p[q];
+    const double f_unload = k2 * (dn - dp * std::sqrt(dp));
+    const bool virgin = f_unload >= f_load;
+    // virgin loading: the plastic overlap follows; with a surface energy, the adhesive stiffness
+    const double dp_virgin = root_lp * d;
+    const double reach = reach_factor * std::sqrt(b.r_eff[q] * dp_virgin);
+    const double dmin_n = dp_virgin * std::sqrt(dp_virgin) - reach / k2;
+    // un/reloading along k2, or on the adhesive branch
+    const double f_adh = -ka * dn;
+    const bool adhesive = !virgin && ka > 0.0 && !(f_unload > f_adh);
+    const double f_hys = virgin ? f_load : (adhesive ? f_adh : f_unload);
+    const double k_tan = virgin ? n * k1 * sd : adhesive ? chi * ka * sd : n * k2 * sd;
+    const double kd = tangent ? k_tan : n * k1 * sd;
+    b.fn[q] = f0 + f_hys + two_beta * std::sqrt(b.m_eff[q] * std::max(kd, 0.0)) * b.overlap_rate[q];
+    const double kt = std::max(mt_n * k1 * sd, 1e-300);
+    b.kt[q] = kt;
+    b.ct[q] = two_beta * std::sqrt(b.m_eff[q] * kt);
+    f_hys_of[q] = adhesive ? 0.0 : f_hys; // (the limit counts from the adhesive line: 0 there)
+    root_kind[q] = virgin ? (energy ? 1.0 : 0.0) : (adhesive ? 2.0 : 0.0);
+    root_arg[q] = virgin ? dmin_n : dn + ka / k2 * dn;
+    reach_of[q] = reach;
+    delta_max[q] = virgin ? d : delta_max[q];
+    delta_p[q] = virgin ? dp_virgin : dp;
+    k_adh[q] = ka;
+  }
+  for (std::size_t q = 0; q < count; ++q) {
+    if (root_kind[q] == 1.0) { // RECONSTRUCTED load-dependent adhesion (contact/eepa.hpp)
+      const double dmin_n = root_arg[q];
+      k_adh[q] = dmin_n > 0.0 ? reach_of[q] / pow_n(root_n(dmin_n, n), chi) : 0.0;
+    } else if (root_kind[q] == 2.0) { // the k2 line moved through the current point
+      delta_p[q] = root_n(root_arg[q], n);
+    }
+  }
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const double d = b.overlap[q];
+    const double limit = friction * std::abs(f_hys_of[q] + k_adh[q] * (d * std::sqrt(d)));
+    b.limit[q] = root_kind[q] == 2.0 ? 0.0 : limit;
   }
 }
 
@@ -139,6 +213,13 @@ void evaluate_luding_normal_batch(const Luding::Params& params, PairBatch& batch
 #endif
 void evaluate_tabulated_normal_batch(const Tabulated::Params& params, PairBatch& batch) noexcept {
   tabulated_pass(params, batch);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void evaluate_eepa_hertzian_normal_batch(const Eepa::Params& params, PairBatch& batch) noexcept {
+  eepa_hertzian_pass(params, batch);
 }
 
 } // namespace tamp::engine

@@ -8,6 +8,7 @@
 // Written branch-free, operation by operation as the law's evaluate(), without contraction into
 // fused multiply-adds, so the bits are the law's own (tests/unit/normal_batch_test.cpp, and the
 // die's fast-path tests).
+#include "contact/eepa.hpp"
 #include "contact/luding.hpp"
 #include "contact/tabulated.hpp"
 #include "engine/pair_batch.hpp"
@@ -18,6 +19,13 @@ namespace tamp::engine {
 // delta_max on the way in and the new one on the way out; fn, kt, ct and limit are set for
 // finish_tangential_batch.
 void evaluate_luding_normal_batch(const contact::Luding::Params& params, PairBatch& batch) noexcept;
+
+// EEPA with the Hertz-like exponents n = chi = 3/2 (contact/eepa.hpp, its FixedExponents<3, 3>):
+// batch.history holds each contact's delta_max, delta_p and k_adh; fn, kt, ct and limit are set
+// for finish_tangential_batch. Its cube roots stay libm's scalar calls, made only for the
+// contacts that need one (a virgin contact with a surface energy, an adhesive one).
+void evaluate_eepa_hertzian_normal_batch(const contact::Eepa::Params& params,
+                                         PairBatch& batch) noexcept;
 
 // The FE-tabulated law with Mesarovic-Johnson unloading (contact/tabulated.hpp): batch.history
 // holds each contact's h_max, F0 = F_tab(h_max) and a0 = a_tab(h_max), updated where the contact

@@ -125,9 +125,14 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     // benchmark.
     using Hertzian = contact::eepa_detail::FixedExponents<3, 3>;
     using Linear = contact::eepa_detail::FixedExponents<2, 2>;
-    if (Hertzian::fit(params))
-      each_contact(Hertzian{});
-    else if (Linear::fit(params))
+    if (Hertzian::fit(params)) { // and at 3/2 its whole normal part batched
+      constexpr std::array kHistory = {offsetof(State, delta_max), offsetof(State, delta_p),
+                                       offsetof(State, k_adh)};
+      load_spring_and_history(kHistory, slot, c, b);
+      evaluate_eepa_hertzian_normal_batch(params, b);
+      store_history(kHistory, slot, c, b);
+      std::fill_n(opened, b.size, std::uint8_t{0}); // EEPA's contacts act in contact only
+    } else if (Linear::fit(params))
       each_contact(Linear{});
     else
       each_contact();

@@ -2,6 +2,7 @@
 // contacts on every branch of a law, every output must have the law's bits.
 #include <gtest/gtest.h>
 
+#include "contact/eepa.hpp"
 #include "contact/luding.hpp"
 #include "contact/tabulated.hpp"
 #include "core/rng.hpp"
@@ -9,6 +10,7 @@
 #include "support/same_bits.hpp"
 
 using namespace tamp;
+using contact::Eepa;
 using contact::Luding;
 using contact::Tabulated;
 using test::same_bits;
@@ -172,7 +174,97 @@ void check_tabulated(const Tabulated::Params& p, std::uint64_t seed) {
   EXPECT_GT(branches[kAtHmax], 0) << "no contact exactly at h_max drawn";
 }
 
+// EEPA at n = chi = 3/2 with the Hertz k1 (or a given one), a plasticity ratio of 0.5, a pull-off
+// force, and either a surface energy (load-dependent adhesion) or a given adhesive stiffness.
+Eepa::Params eepa(bool surface_energy, bool given_k1, contact::EepaDamping damping) {
+  Eepa::Params p;
+  p.e_eff = 5.5e7;
+  p.k1 = given_k1 ? 2.0e4 : 0.0;
+  p.n = 1.5;
+  p.chi = 1.5;
+  p.lambda_p = 0.5;
+  p.f0 = -5e-6;
+  p.surface_energy = surface_energy ? 0.05 : 0.0;
+  p.k_adh = surface_energy ? 0.0 : 3.0e4;
+  p.mt = 2.0 / 7.0;
+  p.beta = 0.3;
+  p.friction = 0.5;
+  p.damping = damping;
+  return p;
+}
+
+enum class EepaBranch { virgin, unloading, adhesive, virgin_without_adhesion };
+
+void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
+  Rng rng(seed);
+  engine::PairBatch b;
+  b.size = 61;
+  std::vector<Eepa::State> states(b.size);
+  std::vector<contact::Kinematics> kins(b.size);
+  for (std::size_t q = 0; q < b.size; ++q) {
+    contact::Kinematics& k = kins[q];
+    k.r_eff = rng.uniform(1e-4, 5e-4);
+    k.m_eff = rng.uniform(1e-7, 1e-6);
+    k.overlap_rate = rng.uniform(-0.05, 0.05);
+    k.normal = {0, 0, 1};
+    k.dt = 1e-6;
+    // fresh, or with a history: a largest overlap, its plastic overlap, an adhesive stiffness
+    Eepa::State& s = states[q];
+    const double kind = rng.uniform();
+    if (kind > 0.15) {
+      s.delta_max = rng.uniform(1e-7, 2e-5);
+      s.delta_p = 0.5 * s.delta_max * rng.uniform(0.9, 1.1);
+      // from k2/1000 to k2: the adhesive term of the plastic overlap from negligible to dn's size
+      const double k2 =
+          (p.k1 > 0.0 ? p.k1 : 4.0 / 3.0 * p.e_eff * std::sqrt(k.r_eff)) / (1.0 - p.lambda_p);
+      s.k_adh = rng.uniform() < 0.8 ? k2 * std::exp(rng.uniform(std::log(1e-3), 0.0)) : 0.0;
+    }
+    // past the largest overlap (virgin), just below it (k2), or near the plastic overlap, where
+    // the k2 line falls below the adhesive one
+    k.overlap = kind < 0.4   ? s.delta_max + rng.uniform(1e-8, 1e-5)
+                : kind < 0.7 ? rng.uniform(s.delta_p, s.delta_max)
+                             : std::max(s.delta_p * rng.uniform(0.5, 1.02), 1e-9);
+    b.overlap[q] = k.overlap, b.overlap_rate[q] = k.overlap_rate;
+    b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+    b.history[0][q] = s.delta_max, b.history[1][q] = s.delta_p, b.history[2][q] = s.k_adh;
+  }
+  engine::evaluate_eepa_hertzian_normal_batch(p, b);
+  int branches[4] = {};
+  for (std::size_t q = 0; q < b.size; ++q) {
+    SpringInputs in;
+    const auto [f, next] = contact::evaluate(p, states[q], kins[q], RecordSpring{&in},
+                                             contact::eepa_detail::FixedExponents<3, 3>{});
+    const double got[] = {b.fn[q],         b.kt[q],         b.ct[q],        b.limit[q],
+                          b.history[0][q], b.history[1][q], b.history[2][q]};
+    const double want[] = {f.normal,       in.kt,        in.ct,     in.limit,
+                           next.delta_max, next.delta_p, next.k_adh};
+    for (std::size_t v = 0; v < std::size(got); ++v)
+      EXPECT_TRUE(same_bits(got[v], want[v]))
+          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    using enum EepaBranch;
+    const EepaBranch branch =
+        next.delta_max == kins[q].overlap
+            ? (p.surface_energy > 0.0 && next.k_adh == 0.0 ? virgin_without_adhesion : virgin)
+            : (in.limit == 0.0 ? adhesive : unloading);
+    ++branches[static_cast<int>(branch)];
+  }
+  EXPECT_GT(branches[static_cast<int>(EepaBranch::virgin)], 0) << "no virgin loading drawn";
+  EXPECT_GT(branches[static_cast<int>(EepaBranch::unloading)], 0)
+      << "no un/reloading along k2 drawn";
+  EXPECT_GT(branches[static_cast<int>(EepaBranch::adhesive)], 0)
+      << "no contact on the adhesive branch drawn";
+}
+
 } // namespace
+
+TEST(NormalBatch, EepaAtThreeHalvesGivesTheLawsBitsOnEveryBranch) {
+  std::uint64_t seed = 40;
+  for (const bool energy : {true, false})
+    for (const bool given_k1 : {true, false})
+      for (const auto damping : {contact::EepaDamping::tangent, contact::EepaDamping::virgin})
+        for (int draw = 0; draw < 8; ++draw) // (a rounding-level change shows in a few %)
+          check_eepa(eepa(energy, given_k1, damping), ++seed);
+}
 
 TEST(NormalBatch, TabulatedGivesTheLawsBitsOnEveryBranch) {
   for (const std::size_t rows : {2, 3, 6, 61, 300}) // one halving and several, odd and even
