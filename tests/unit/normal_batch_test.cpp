@@ -1,6 +1,8 @@
 // The batched normal parts (engine/normal_batch.hpp) against the laws' own evaluate(): for random
 // contacts on every branch of a law, every output must have the law's bits.
 #include <gtest/gtest.h>
+#include <initializer_list>
+#include <vector>
 
 #include "contact/eepa.hpp"
 #include "contact/luding.hpp"
@@ -30,6 +32,47 @@ struct RecordSpring {
   }
 };
 
+// 61 contacts (not a multiple of any vector width: the remainder loop too): the batch, and each
+// contact's State and the Kinematics its law's evaluate() sees.
+template <class State> struct Draw {
+  engine::PairBatch b;
+  std::vector<State> states;
+  std::vector<contact::Kinematics> kins;
+  Draw() : states(61), kins(61) { b.size = 61; }
+};
+
+// A contact's kinematics, R* and m* drawn from the given ranges, and an overlap rate; the caller
+// draws the overlap.
+contact::Kinematics draw_kinematics(Rng& rng, double r_lo, double r_hi, double m_lo, double m_hi,
+                                    double dt) {
+  contact::Kinematics k;
+  k.r_eff = rng.uniform(r_lo, r_hi);
+  k.m_eff = rng.uniform(m_lo, m_hi);
+  k.overlap_rate = rng.uniform(-0.05, 0.05);
+  k.normal = {0, 0, 1};
+  k.dt = dt;
+  return k;
+}
+
+// What the kinematics kernel leaves in the batch for contact q.
+void put_kinematics(engine::PairBatch& b, std::size_t q, const contact::Kinematics& k) {
+  b.overlap[q] = k.overlap, b.overlap_rate[q] = k.overlap_rate;
+  b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+}
+
+// The batch's outputs for contact q (fn, kt, ct, limit, then the law's history values) against
+// the law's own, bit for bit.
+void expect_the_laws_bits(const engine::PairBatch& b, std::size_t q, const SpringInputs& in,
+                          double fn, std::initializer_list<double> history) {
+  std::vector<double> got = {b.fn[q], b.kt[q], b.ct[q], b.limit[q]};
+  std::vector<double> want = {fn, in.kt, in.ct, in.limit};
+  for (std::size_t v = 0; v < history.size(); ++v) got.push_back(b.history[v][q]);
+  want.insert(want.end(), history);
+  for (std::size_t v = 0; v < got.size(); ++v)
+    EXPECT_TRUE(same_bits(got[v], want[v]))
+        << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+}
+
 Luding::Params luding(contact::DampingStiffness damping, bool hardens) {
   Luding::Params p;
   p.k1 = 1.0e4;
@@ -48,25 +91,18 @@ enum Branch { kVirgin, kElastic, kAdhesive, kHardened };
 
 void check_luding(const Luding::Params& p, std::uint64_t seed) {
   Rng rng(seed);
-  engine::PairBatch b;
-  b.size = 61; // not a multiple of any vector width: the remainder loop too
-  std::vector<Luding::State> states(b.size);
-  std::vector<contact::Kinematics> kins(b.size);
+  Draw<Luding::State> draw;
+  auto& [b, states, kins] = draw;
   for (std::size_t q = 0; q < b.size; ++q) {
     contact::Kinematics& k = kins[q];
-    k.r_eff = rng.uniform(1e-4, 5e-4);
-    k.m_eff = rng.uniform(1e-7, 1e-6);
+    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
     const double reach = 0.1 * k.r_eff; // past delta*_max = 5/4 phi_f 2R* = 0.125 R* for some
     k.overlap = rng.uniform(0.0, reach);
-    k.overlap_rate = rng.uniform(-0.05, 0.05);
-    k.normal = {0, 0, 1};
-    k.dt = 1e-6;
     // fresh, below the overlap (virgin loading), or above it (un/reloading or adhesive)
     const double kind = rng.uniform();
     states[q].delta_max =
         kind < 0.15 ? 0.0 : rng.uniform(0.0, kind < 0.4 ? k.overlap : 2.0 * reach);
-    b.overlap[q] = k.overlap, b.overlap_rate[q] = k.overlap_rate;
-    b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+    put_kinematics(b, q, k);
     b.history[0][q] = states[q].delta_max;
   }
   engine::evaluate_luding_normal_batch(p, b);
@@ -74,11 +110,7 @@ void check_luding(const Luding::Params& p, std::uint64_t seed) {
   for (std::size_t q = 0; q < b.size; ++q) {
     SpringInputs in;
     const auto [f, next] = contact::evaluate(p, states[q], kins[q], RecordSpring{&in});
-    const double got[] = {b.fn[q], b.kt[q], b.ct[q], b.limit[q], b.history[0][q]};
-    const double want[] = {f.normal, in.kt, in.ct, in.limit, next.delta_max};
-    for (std::size_t v = 0; v < std::size(got); ++v)
-      EXPECT_TRUE(same_bits(got[v], want[v]))
-          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    expect_the_laws_bits(b, q, in, f.normal, {next.delta_max});
     const double branch_k = f.stiffness;
     ++branches[branch_k == p.k1 ? kVirgin : branch_k == p.kc ? kAdhesive : kElastic];
     const double star = p.k2_max / (p.k2_max - p.k1) * p.phi_f * 2.0 * kins[q].r_eff;
@@ -117,16 +149,11 @@ enum TabulatedBranch { kLoading, kPastTheTable, kUnloading, kOpen, kAtHmax };
 
 void check_tabulated(const Tabulated::Params& p, std::uint64_t seed) {
   Rng rng(seed);
-  engine::PairBatch b;
-  b.size = 61;
-  std::vector<Tabulated::State> states(b.size);
-  std::vector<contact::Kinematics> kins(b.size);
+  Draw<Tabulated::State> draw;
+  auto& [b, states, kins] = draw;
   for (std::size_t q = 0; q < b.size; ++q) {
     contact::Kinematics& k = kins[q];
-    k.r_eff = rng.uniform(20e-6, 80e-6); // scaled from the table's 50 um
-    k.m_eff = rng.uniform(1e-9, 1e-8);
-    k.normal = {0, 0, 1};
-    k.dt = 1e-8;
+    k = draw_kinematics(rng, 20e-6, 80e-6, 1e-9, 1e-8, 1e-8); // R* scaled from the table's 50 um
     // a history reached on an earlier loading, at up to 0.4 R* (past the table's 0.3 R*)
     const double kind = rng.uniform();
     Tabulated::State& s = states[q];
@@ -143,8 +170,7 @@ void check_tabulated(const Tabulated::Params& p, std::uint64_t seed) {
                 : kind < 0.85 ? s.h_max - rng.uniform() * std::min(hu_star, s.h_max)
                               : std::max(s.h_max - hu_star * rng.uniform(1.0, 1.5), 1e-9);
     if (k.overlap <= 0.0) k.overlap = 1e-9;
-    b.overlap[q] = k.overlap;
-    b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+    put_kinematics(b, q, k);
     b.history[0][q] = s.h_max, b.history[1][q] = s.f0, b.history[2][q] = s.a0;
   }
   engine::evaluate_tabulated_normal_batch(p, b);
@@ -153,12 +179,7 @@ void check_tabulated(const Tabulated::Params& p, std::uint64_t seed) {
     SpringInputs in;
     const Tabulated::State& s = states[q];
     const auto [f, next] = contact::evaluate(p, s, kins[q], RecordSpring{&in});
-    const double got[] = {b.fn[q],         b.kt[q],         b.ct[q],        b.limit[q],
-                          b.history[0][q], b.history[1][q], b.history[2][q]};
-    const double want[] = {f.normal, in.kt, in.ct, in.limit, next.h_max, next.f0, next.a0};
-    for (std::size_t v = 0; v < std::size(got); ++v)
-      EXPECT_TRUE(same_bits(got[v], want[v]))
-          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    expect_the_laws_bits(b, q, in, f.normal, {next.h_max, next.f0, next.a0});
     const double h = kins[q].overlap, scaled = h / (kins[q].r_eff / p.table->table_radius);
     if (h == s.h_max)
       ++branches[kAtHmax];
@@ -197,17 +218,11 @@ enum class EepaBranch { virgin, unloading, adhesive, virgin_without_adhesion };
 
 void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
   Rng rng(seed);
-  engine::PairBatch b;
-  b.size = 61;
-  std::vector<Eepa::State> states(b.size);
-  std::vector<contact::Kinematics> kins(b.size);
+  Draw<Eepa::State> draw;
+  auto& [b, states, kins] = draw;
   for (std::size_t q = 0; q < b.size; ++q) {
     contact::Kinematics& k = kins[q];
-    k.r_eff = rng.uniform(1e-4, 5e-4);
-    k.m_eff = rng.uniform(1e-7, 1e-6);
-    k.overlap_rate = rng.uniform(-0.05, 0.05);
-    k.normal = {0, 0, 1};
-    k.dt = 1e-6;
+    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
     // fresh, or with a history: a largest overlap, its plastic overlap, an adhesive stiffness
     Eepa::State& s = states[q];
     const double kind = rng.uniform();
@@ -224,8 +239,7 @@ void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
     k.overlap = kind < 0.4   ? s.delta_max + rng.uniform(1e-8, 1e-5)
                 : kind < 0.7 ? rng.uniform(s.delta_p, s.delta_max)
                              : std::max(s.delta_p * rng.uniform(0.5, 1.02), 1e-9);
-    b.overlap[q] = k.overlap, b.overlap_rate[q] = k.overlap_rate;
-    b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
+    put_kinematics(b, q, k);
     b.history[0][q] = s.delta_max, b.history[1][q] = s.delta_p, b.history[2][q] = s.k_adh;
   }
   engine::evaluate_eepa_hertzian_normal_batch(p, b);
@@ -234,13 +248,7 @@ void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
     SpringInputs in;
     const auto [f, next] = contact::evaluate(p, states[q], kins[q], RecordSpring{&in},
                                              contact::eepa_detail::FixedExponents<3, 3>{});
-    const double got[] = {b.fn[q],         b.kt[q],         b.ct[q],        b.limit[q],
-                          b.history[0][q], b.history[1][q], b.history[2][q]};
-    const double want[] = {f.normal,       in.kt,        in.ct,     in.limit,
-                           next.delta_max, next.delta_p, next.k_adh};
-    for (std::size_t v = 0; v < std::size(got); ++v)
-      EXPECT_TRUE(same_bits(got[v], want[v]))
-          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    expect_the_laws_bits(b, q, in, f.normal, {next.delta_max, next.delta_p, next.k_adh});
     using enum EepaBranch;
     const EepaBranch branch =
         next.delta_max == kins[q].overlap
