@@ -36,13 +36,15 @@ std::map<std::string, double> read_vars(const std::string& path) {
   return vars;
 }
 
+// The peers' spheres and walls: E = 1e8 Pa, nu = 0.3, rho = 2500 kg/m^3.
+constexpr contact::ElasticMaterial kGlass{1.0e8, 0.3, 2500.0};
+
 } // namespace
 
 contact::HertzMindlin::Params peers_hertz_mindlin() {
-  const contact::ElasticMaterial glass{1.0e8, 0.3, 2500.0};
   contact::HertzMindlin::Params hm;
-  hm.e_eff = contact::effective_youngs_modulus(glass, glass);
-  hm.g_eff = contact::effective_shear_modulus(glass, glass);
+  hm.e_eff = contact::effective_youngs_modulus(kGlass, kGlass);
+  hm.g_eff = contact::effective_shear_modulus(kGlass, kGlass);
   hm.beta = contact::damping_beta(0.5);
   hm.friction = 0.5;
   hm.coulomb_limit = contact::CoulombLimit::spring;
@@ -77,7 +79,7 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
 
   // The peers' case: E = 1e8 Pa, nu = 0.3, rho = 2500 kg/m^3, e = 0.5, mu = 0.5, same material for
   // particles and walls, dt = 2.5e-6 s, skin 0.1 mm, gravity 9.81 m/s^2 along -z.
-  const contact::ElasticMaterial glass{1.0e8, 0.3, 2500.0};
+  const contact::ElasticMaterial& glass = kGlass;
   contact::HertzMindlin::Params hm = peers_hertz_mindlin();
   hm.coulomb_limit =
       o.coulomb_limit == "total" ? contact::CoulombLimit::total : contact::CoulombLimit::spring;

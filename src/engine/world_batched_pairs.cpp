@@ -56,28 +56,26 @@ contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) 
   return kin;
 }
 
-// A batched normal part's inputs (engine/normal_batch.hpp) from the contacts' slots: the spring
-// (the State's first three words) and the law's history values at the given byte offsets of its
-// State.
-template <std::size_t N>
-void load_spring_and_history(const std::array<std::size_t, N>& offsets, const std::uint32_t* slot,
-                             const ContactStore& c, PairBatch& b) noexcept {
+// A law whose normal part runs batched (engine/normal_batch.hpp), for the batch's contacts: the
+// spring (the State's first three words) and the history values at the given byte offsets of the
+// State into the batch, `normal_part()`, and the history values back (the springs are stored
+// later). Such a law's contacts act in contact only: none is opened.
+template <std::size_t N, class NormalPart>
+void evaluate_normal_part_batched(const std::array<std::size_t, N>& offsets, NormalPart normal_part,
+                                  const std::uint32_t* slot, ContactStore& c, PairBatch& b,
+                                  std::uint8_t* opened) {
   static_assert(N <= PairBatch::kHistoryValues);
   for (std::size_t q = 0; q < b.size; ++q) {
     const double* s = c.state[slot[q]];
     b.xix[q] = s[0], b.xiy[q] = s[1], b.xiz[q] = s[2];
     for (std::size_t v = 0; v < N; ++v) b.history[v][q] = s[offsets[v] / sizeof(double)];
   }
-}
-
-// And the history values back, as the normal part left them (the springs are stored later).
-template <std::size_t N>
-void store_history(const std::array<std::size_t, N>& offsets, const std::uint32_t* slot,
-                   ContactStore& c, const PairBatch& b) noexcept {
+  normal_part();
   for (std::size_t q = 0; q < b.size; ++q) {
     double* s = c.state[slot[q]];
     for (std::size_t v = 0; v < N; ++v) s[offsets[v] / sizeof(double)] = b.history[v][q];
   }
+  std::fill_n(opened, b.size, std::uint8_t{0});
 }
 
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
@@ -107,31 +105,23 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   };
   if constexpr (std::is_same_v<Params, contact::Luding::Params>) {
     // The whole normal part in one vectorised pass (1.7x Hertz-Mindlin's touching work before).
-    constexpr std::array kHistory = {offsetof(State, delta_max)};
-    load_spring_and_history(kHistory, slot, c, b);
-    evaluate_luding_normal_batch(params, b);
-    store_history(kHistory, slot, c, b);
-    std::fill_n(opened, b.size, std::uint8_t{0}); // Luding's contacts act in contact only
+    evaluate_normal_part_batched(
+        std::array{offsetof(State, delta_max)}, [&] { evaluate_luding_normal_batch(params, b); },
+        slot, c, b, opened);
   } else if constexpr (std::is_same_v<Params, contact::Tabulated::Params>) {
     // Likewise (its touching work was 2.3x Hertz-Mindlin's, contact by contact).
-    constexpr std::array kHistory = {offsetof(State, h_max), offsetof(State, f0),
-                                     offsetof(State, a0)};
-    load_spring_and_history(kHistory, slot, c, b);
-    evaluate_tabulated_normal_batch(params, b);
-    store_history(kHistory, slot, c, b);
-    std::fill_n(opened, b.size, std::uint8_t{0}); // no bonds: contacts act in contact only
+    evaluate_normal_part_batched(
+        std::array{offsetof(State, h_max), offsetof(State, f0), offsetof(State, a0)},
+        [&] { evaluate_tabulated_normal_batch(params, b); }, slot, c, b, opened);
   } else if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
     // EEPA's usual exponents at compile time (Hertz-like 3/2, linear 1): 16 % off its die
     // benchmark.
     using Hertzian = contact::eepa_detail::FixedExponents<3, 3>;
     using Linear = contact::eepa_detail::FixedExponents<2, 2>;
     if (Hertzian::fit(params)) { // and at 3/2 its whole normal part batched
-      constexpr std::array kHistory = {offsetof(State, delta_max), offsetof(State, delta_p),
-                                       offsetof(State, k_adh)};
-      load_spring_and_history(kHistory, slot, c, b);
-      evaluate_eepa_hertzian_normal_batch(params, b);
-      store_history(kHistory, slot, c, b);
-      std::fill_n(opened, b.size, std::uint8_t{0}); // EEPA's contacts act in contact only
+      evaluate_normal_part_batched(
+          std::array{offsetof(State, delta_max), offsetof(State, delta_p), offsetof(State, k_adh)},
+          [&] { evaluate_eepa_hertzian_normal_batch(params, b); }, slot, c, b, opened);
     } else if (Linear::fit(params))
       each_contact(Linear{});
     else
