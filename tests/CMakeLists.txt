@@ -24,6 +24,11 @@ target_compile_definitions(tamp_system_tests PRIVATE TAMP_TEST_DATA="${CMAKE_CUR
                                                      TAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Suites named *Slow repeat whole runs (one effect over several settings or thread counts): Release only,
 # as the sanitizer build covers the same code in the other system tests.
+# The test sources compile in batches (a unity build: GoogleTest's and the engine's headers parsed
+# once per batch, not once per source; the sanitizer build's tests in 70 % of the time). Every
+# build does it, so that a name two test sources share fails in the first local build, not only
+# in CI's: each source's code is in a namespace of its own (tamp_tests::<folder>_<source>).
+set_target_properties(tamp_unit_tests tamp_system_tests PROPERTIES UNITY_BUILD ON)
 gtest_discover_tests(tamp_system_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow.*"
                      PROPERTIES LABELS system)
 gtest_discover_tests(tamp_system_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow.*"

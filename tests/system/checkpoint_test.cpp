@@ -7,6 +7,8 @@
 #include "process/simulation.hpp"
 #include "process/stage.hpp"
 
+namespace tamp_tests::system_checkpoint_test {
+
 using namespace tamp;
 
 namespace {
@@ -59,3 +61,5 @@ TEST(WorldCheckpoint, TruncatedStreamIsRefused) {
   BinaryReader in(half, "half.bin");
   EXPECT_THROW(b.load(in), RunError);
 }
+
+} // namespace tamp_tests::system_checkpoint_test

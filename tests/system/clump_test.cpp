@@ -11,6 +11,8 @@
 #include "io/case_file.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_clump_test {
+
 using namespace tamp;
 
 namespace {
@@ -108,3 +110,5 @@ TEST(Clumps, ACheckpointOfClumpsContinuesBitForBit) {
     ASSERT_EQ(a.world.particles.omega[i], b.particles.omega[i]) << i;
   }
 }
+
+} // namespace tamp_tests::system_clump_test

@@ -16,6 +16,8 @@
 #include "process/stage.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_die_compaction_test {
+
 using namespace tamp;
 namespace fs = std::filesystem;
 
@@ -344,3 +346,5 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForLinearEepa) {
       "tangential_stiffness_multiplier = 0.2857 }",
       "tamp_fast_eepa_linear.toml"));
 }
+
+} // namespace tamp_tests::system_die_compaction_test

@@ -15,6 +15,8 @@
 #include "process/stage.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_eject_test {
+
 using namespace tamp;
 using test::replaced;
 
@@ -204,3 +206,5 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
   EXPECT_GT(deep.glued_lower, adhesive.glued_lower);
   EXPECT_GT(deep.strength, 0.9 * adhesive.strength);
 }
+
+} // namespace tamp_tests::system_eject_test

@@ -12,6 +12,8 @@
 #include "io/case_file.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_fill_methods_test {
+
 using namespace tamp;
 using test::replaced;
 
@@ -178,3 +180,5 @@ TEST(FillMethodsSlow, PourResumesFromACheckpointBitForBit) {
   for (std::size_t i = 0; i < a.world.particles.size(); ++i)
     ASSERT_EQ(a.world.particles.x[i], b.world.particles.x[i]) << i;
 }
+
+} // namespace tamp_tests::system_fill_methods_test

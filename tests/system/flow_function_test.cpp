@@ -17,6 +17,8 @@
 #include "process/sweep.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_flow_function_test {
+
 using namespace tamp;
 
 namespace {
@@ -131,3 +133,5 @@ TEST(FlowFunction, BadSweepsAreRefused) {
   refused("values = [\"10 kPa\", \"160 kPa\"]", "values = [\"20 kPa\", \"80 mm\"]",
           "sweep.values[1]");
 }
+
+} // namespace tamp_tests::system_flow_function_test

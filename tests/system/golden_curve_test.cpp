@@ -8,6 +8,8 @@
 #include "io/case_file.hpp"
 #include "process/contact_lab.hpp"
 
+namespace tamp_tests::system_golden_curve_test {
+
 using namespace tamp;
 
 namespace {
@@ -23,9 +25,10 @@ std::vector<std::vector<std::string>> rows_of(std::istream& in) {
   return out;
 }
 
-class GoldenCurve : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
-
 } // namespace
+
+// Outside the anonymous namespace: the test classes derived from it are not in one.
+class GoldenCurve : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
 
 TEST_P(GoldenCurve, LabOutputMatchesTheStoredCurve) {
   const auto [law, example] = GetParam();
@@ -56,3 +59,5 @@ INSTANTIATE_TEST_SUITE_P(Laws, GoldenCurve,
                                            std::pair{"so_equilibrium", "die_so_equilibrium"},
                                            std::pair{"storakers", "die_storakers"},
                                            std::pair{"tabulated", "die_tabulated"}));
+
+} // namespace tamp_tests::system_golden_curve_test

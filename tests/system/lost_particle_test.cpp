@@ -9,6 +9,8 @@
 #include "io/case_file.hpp"
 #include "process/simulation.hpp"
 
+namespace tamp_tests::system_lost_particle_test {
+
 using namespace tamp;
 namespace fs = std::filesystem;
 
@@ -114,3 +116,5 @@ TEST(LostParticles, RemovalKeepsTheOthersHistory) {
   }
   EXPECT_GT(kept, 5u); // closed contacts with a non-zero spring, carried over
 }
+
+} // namespace tamp_tests::system_lost_particle_test

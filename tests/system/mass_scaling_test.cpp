@@ -10,6 +10,8 @@
 #include "process/simulation.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_mass_scaling_test {
+
 using namespace tamp;
 
 namespace {
@@ -106,3 +108,5 @@ TEST(AttachedParticles, MoveWithTheirWallAndReportTheBedsForce) {
   EXPECT_EQ(world.particles.v[1], (Vec3{0.0, 0.0, 0.01}));
   EXPECT_EQ(world.particles.omega[1], Vec3{});
 }
+
+} // namespace tamp_tests::system_mass_scaling_test

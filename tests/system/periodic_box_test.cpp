@@ -11,6 +11,8 @@
 #include "io/case_file.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_periodic_box_test {
+
 using namespace tamp;
 
 TEST(PeriodicBox, PressLoadsBothPunchesAlikeAcrossThePeriodicSides) {
@@ -85,3 +87,5 @@ TEST(PeriodicBox, DieStagesAndBadBoxesAreRefused) {
           "= \"0.1 m/s\"",
           "needs the cylindrical die");
 }
+
+} // namespace tamp_tests::system_periodic_box_test

@@ -12,6 +12,8 @@
 #include "process/stage.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_pressure_servo_test {
+
 using namespace tamp;
 using test::replaced;
 
@@ -65,3 +67,5 @@ TEST(PressureServo, BadServoSettingsAreRefused) {
     EXPECT_NE(std::string(e.what()).find("add control = \"pressure\""), std::string::npos);
   }
 }
+
+} // namespace tamp_tests::system_pressure_servo_test

@@ -10,6 +10,8 @@
 #include "io/case_file.hpp"
 #include "support/die_setup.hpp"
 
+namespace tamp_tests::system_size_distribution_fill_test {
+
 using namespace tamp;
 
 namespace {
@@ -99,3 +101,5 @@ TEST(SizeDistributionFill, MixtureByMassFraction) {
     for (std::size_t j = i + 1; j < p.size(); ++j)
       ASSERT_GE(norm(p.x[j] - p.x[i]), p.radius[i] + p.radius[j]) << i << " " << j;
 }
+
+} // namespace tamp_tests::system_size_distribution_fill_test

@@ -6,6 +6,8 @@
 #include "core/arc_cosine.hpp"
 #include "core/rng.hpp"
 
+namespace tamp_tests::unit_arc_cosine_test {
+
 using namespace tamp;
 
 namespace {
@@ -47,3 +49,5 @@ TEST(ArcCosine, IsExactAtTheEndsAndNeverIncreases) {
   EXPECT_LE(arc_cosine(std::nextafter(0.5, 1.0)), arc_cosine(0.5));
   EXPECT_GE(arc_cosine(std::nextafter(0.5, 0.0)), arc_cosine(0.5));
 }
+
+} // namespace tamp_tests::unit_arc_cosine_test

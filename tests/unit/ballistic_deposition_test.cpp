@@ -8,6 +8,8 @@
 #include "core/rng.hpp"
 #include "powder/ballistic_deposition.hpp"
 
+namespace tamp_tests::unit_ballistic_deposition_test {
+
 using namespace tamp;
 
 namespace {
@@ -86,3 +88,5 @@ TEST(BallisticDeposition, MixedSizesDoNotOverlap) {
   // Small spheres fill the gaps between big ones: denser than equal spheres.
   EXPECT_GT(c.bulk_fraction, 0.55);
 }
+
+} // namespace tamp_tests::unit_ballistic_deposition_test

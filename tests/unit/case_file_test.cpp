@@ -5,6 +5,8 @@
 
 #include "io/case_file.hpp"
 
+namespace tamp_tests::unit_case_file_test {
+
 using namespace tamp;
 
 namespace {
@@ -351,3 +353,5 @@ TEST(CaseFile, PackingOutputOfClumpsIsRefused) {
       io::load_case(std::string(TAMP_TEST_DATA) + "/small_die.toml", {"output.packing=true"})
           .output.packing);
 }
+
+} // namespace tamp_tests::unit_case_file_test

@@ -7,6 +7,8 @@
 #include "engine/rigid_bodies.hpp"
 #include "powder/clump.hpp"
 
+namespace tamp_tests::unit_clump_test {
+
 using namespace tamp;
 
 namespace {
@@ -82,3 +84,5 @@ TEST(Quaternion, RotatesAndComposes) {
   EXPECT_NEAR(y.x, -1.0, 1e-15);
   EXPECT_NEAR(y.y, 0.0, 1e-15);
 }
+
+} // namespace tamp_tests::unit_clump_test

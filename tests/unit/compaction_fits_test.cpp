@@ -5,6 +5,8 @@
 
 #include "analysis/compaction_fits.hpp"
 
+namespace tamp_tests::unit_compaction_fits_test {
+
 using namespace tamp;
 
 TEST(CompactionFits, HeckelRecoversTheSlopeAboveTheRearrangement) {
@@ -53,3 +55,5 @@ TEST(CompactionFits, TooFewPointsOrAFullyDenseBedAreReported) {
   analysis::fit_heckel({{1e6, 0.5, 0.0}, {2e6, 0.6, 0.0}, {3e6, 1.0, 0.0}}, 0.0, 1.0, error);
   EXPECT_NE(error.find(">= 1"), std::string::npos) << error;
 }
+
+} // namespace tamp_tests::unit_compaction_fits_test

@@ -7,6 +7,8 @@
 #include "engine/contact_store.hpp"
 #include "engine/world.hpp"
 
+namespace tamp_tests::unit_contact_store_test {
+
 using namespace tamp;
 
 // A build reuses the arrays of the list before last: a new pair must start fresh even where
@@ -204,3 +206,5 @@ TEST(ContactStore, RenumberDropsThePairsOfRemovedParticlesAndKeepsTheOthersTouch
   EXPECT_EQ(contact::load_state<contact::Luding::State>(store.state[0]).delta_max, 40.0);
   EXPECT_EQ(store.touching, (std::vector<std::uint8_t>{1, 0}));
 }
+
+} // namespace tamp_tests::unit_contact_store_test

@@ -6,6 +6,8 @@
 #include "analysis/density_profile.hpp"
 #include "core/rng.hpp"
 
+namespace tamp_tests::unit_density_profile_test {
+
 using namespace tamp;
 
 namespace {
@@ -56,3 +58,5 @@ TEST(DensityProfile, BinsAddUpToTheSolidVolume) {
   EXPECT_NEAR(a / solid, 1.0, 1e-12);
   EXPECT_NEAR(r / solid, 1.0, 1e-4);
 }
+
+} // namespace tamp_tests::unit_density_profile_test

@@ -7,6 +7,8 @@
 #include "contact/eepa.hpp"
 #include "contact/effective.hpp"
 
+namespace tamp_tests::unit_eepa_test {
+
 using namespace tamp;
 using contact::Eepa;
 
@@ -162,3 +164,5 @@ TEST(Eepa, SurfaceEnergyGivesLoadDependentAdhesion) {
   EXPECT_NEAR(a, expect_a, 1e-3 * expect_a);
   EXPECT_NEAR(b / a, 2.0, 1e-3); // sqrt(4)
 }
+
+} // namespace tamp_tests::unit_eepa_test

@@ -7,6 +7,8 @@
 #include "contact/hertz_mindlin.hpp"
 #include "engine/world.hpp"
 
+namespace tamp_tests::unit_hertz_mindlin_test {
+
 using namespace tamp;
 using contact::HertzMindlin;
 
@@ -240,3 +242,5 @@ TEST(RollingFriction, SphereRollingOnAPlaneStopsWithoutReversing) {
   }
   EXPECT_TRUE(stopped);
 }
+
+} // namespace tamp_tests::unit_hertz_mindlin_test

@@ -10,6 +10,8 @@
 #include "contact/jkr.hpp"
 #include "engine/world.hpp"
 
+namespace tamp_tests::unit_jkr_test {
+
 using namespace tamp;
 using contact::Jkr;
 
@@ -174,3 +176,5 @@ TEST(Jkr, EngineKeepsAParticleBondedToAWallBeyondTheSkin) {
   EXPECT_GT(largest_held_gap, -dc * 0.99); // held to the separation distance, past the skin
   EXPECT_LT(largest_held_gap, -dc * 1.01 + 1e-9);
 }
+
+} // namespace tamp_tests::unit_jkr_test

@@ -12,6 +12,8 @@
 #include "io/case_file.hpp"
 #include "io/lammps_export.hpp"
 
+namespace tamp_tests::unit_lammps_export_test {
+
 using namespace tamp;
 
 namespace {
@@ -189,3 +191,5 @@ TEST_F(LammpsExport, OverridesReachPairStyleAsSingleArguments) {
 }
 
 } // namespace
+
+} // namespace tamp_tests::unit_lammps_export_test

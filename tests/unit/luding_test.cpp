@@ -6,6 +6,8 @@
 #include "contact/effective.hpp"
 #include "contact/luding.hpp"
 
+namespace tamp_tests::unit_luding_test {
+
 using namespace tamp;
 using contact::Luding;
 
@@ -180,3 +182,5 @@ TEST(Luding, ElasticLimitCollisionGivesTheRestitution) {
     EXPECT_NEAR(-v / 0.1, e, 1e-3);
   }
 }
+
+} // namespace tamp_tests::unit_luding_test

@@ -6,6 +6,8 @@
 #include "core/rng.hpp"
 #include "engine/neighbour_search.hpp"
 
+namespace tamp_tests::unit_neighbour_search_test {
+
 using namespace tamp;
 
 namespace {
@@ -115,3 +117,5 @@ TEST(NeighbourSearch, NearestImageAndWrapping) {
   EXPECT_NEAR(w.y, -1.5, 1e-12);
   EXPECT_EQ(w.z, -7.0);
 }
+
+} // namespace tamp_tests::unit_neighbour_search_test

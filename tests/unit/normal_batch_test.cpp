@@ -11,6 +11,8 @@
 #include "engine/normal_batch.hpp"
 #include "support/same_bits.hpp"
 
+namespace tamp_tests::unit_normal_batch_test {
+
 using namespace tamp;
 using contact::Eepa;
 using contact::Luding;
@@ -285,3 +287,5 @@ TEST(NormalBatch, LudingGivesTheLawsBitsOnEveryBranch) {
     check_luding(luding(contact::DampingStiffness::branch, hardens), 22);
   }
 }
+
+} // namespace tamp_tests::unit_normal_batch_test

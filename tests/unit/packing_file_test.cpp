@@ -13,6 +13,8 @@
 #include "io/packing_file.hpp"
 #include "io/packing_writer.hpp"
 
+namespace tamp_tests::unit_packing_file_test {
+
 using namespace tamp;
 
 TEST(PackingFile, WrittenBedIsReadBackToTheLastBit) {
@@ -53,3 +55,5 @@ TEST(PackingFile, WrittenBedIsReadBackToTheLastBit) {
   EXPECT_GE(xhi, 4e-3);
   std::filesystem::remove(path);
 }
+
+} // namespace tamp_tests::unit_packing_file_test

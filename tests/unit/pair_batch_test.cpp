@@ -10,6 +10,8 @@
 #include "engine/pair_batch.hpp"
 #include "support/same_bits.hpp"
 
+namespace tamp_tests::unit_pair_batch_test {
+
 using namespace tamp;
 using contact::HertzMindlin;
 using test::same_bits;
@@ -138,3 +140,5 @@ TEST(PairBatch, AnEmptyBatchWritesNothing) {
   engine::evaluate_hertz_mindlin_batch(law(contact::CoulombLimit::total, false), 1e-6, b);
   EXPECT_EQ(b.fx[0], 123.0);
 }
+
+} // namespace tamp_tests::unit_pair_batch_test

@@ -5,6 +5,8 @@
 #include "contact/hertz_mindlin.hpp"
 #include "engine/world.hpp"
 
+namespace tamp_tests::unit_pair_forces_test {
+
 using namespace tamp;
 
 namespace {
@@ -73,3 +75,5 @@ TEST(PairForces, AreTheSameOnTheReferenceAndTheBatchedPaths) {
     EXPECT_EQ(a.force_on_j[k].y, b.force_on_j[k].y);
   }
 }
+
+} // namespace tamp_tests::unit_pair_forces_test

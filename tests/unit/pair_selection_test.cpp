@@ -9,6 +9,8 @@
 
 #include "engine/pair_selection.hpp"
 
+namespace tamp_tests::unit_pair_selection_test {
+
 using namespace tamp;
 using namespace tamp::engine;
 
@@ -100,3 +102,5 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
     }
   }
 }
+
+} // namespace tamp_tests::unit_pair_selection_test

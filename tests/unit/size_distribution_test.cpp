@@ -5,6 +5,8 @@
 
 #include "powder/size_distribution.hpp"
 
+namespace tamp_tests::unit_size_distribution_test {
+
 using namespace tamp;
 using powder::Basis;
 
@@ -112,3 +114,5 @@ TEST(SizeDistribution, MixtureByMassFraction) {
   EXPECT_EQ(list.back().material, 1);
   EXPECT_EQ(list.back().density, 1900.0);
 }
+
+} // namespace tamp_tests::unit_size_distribution_test

@@ -8,6 +8,8 @@
 #include "contact/so_equilibrium.hpp"
 #include "support/law_driver.hpp"
 
+namespace tamp_tests::unit_so_equilibrium_test {
+
 using namespace tamp;
 using contact::SoEquilibrium;
 
@@ -247,3 +249,5 @@ TEST(SoEquilibrium, SymmetryAndProbePurity) {
   const auto [residual, force] = test::swap_residual(p, s, k);
   EXPECT_NEAR(residual, 0.0, 1e-15 * force);
 }
+
+} // namespace tamp_tests::unit_so_equilibrium_test

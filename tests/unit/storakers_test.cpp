@@ -8,6 +8,8 @@
 #include "contact/storakers.hpp"
 #include "support/law_driver.hpp"
 
+namespace tamp_tests::unit_storakers_test {
+
 using namespace tamp;
 using contact::Storakers;
 
@@ -262,3 +264,5 @@ TEST(Storakers, BondStiffnessIsTheSlopeAndBoundsTheTimeStep) {
               1e-12 * hertz_dt);
   EXPECT_LT(bond_dt, hertz_dt); // this strong, short bond is the stiffer
 }
+
+} // namespace tamp_tests::unit_storakers_test

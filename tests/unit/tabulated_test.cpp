@@ -10,6 +10,8 @@
 #include "io/contact_table_reader.hpp"
 #include "support/law_driver.hpp"
 
+namespace tamp_tests::unit_tabulated_test {
+
 using namespace tamp;
 using contact::Tabulated;
 
@@ -194,3 +196,5 @@ TEST(Tabulated, ReaderRefusesBadTables) {
   EXPECT_TRUE(ok.ok());
   EXPECT_EQ(t.force.back(), 0.1);
 }
+
+} // namespace tamp_tests::unit_tabulated_test

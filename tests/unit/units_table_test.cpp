@@ -6,6 +6,8 @@
 #include "core/table1d.hpp"
 #include "core/units.hpp"
 
+namespace tamp_tests::unit_units_table_test {
+
 using namespace tamp;
 
 TEST(Units, ParsesValuesWithUnits) {
@@ -54,3 +56,5 @@ TEST(Table1D, ReadsCsvAndReportsBadRows) {
   ASSERT_EQ(missing.problems().size(), 1u);
   EXPECT_NE(missing.problems()[0].message.find("cannot open"), std::string::npos);
 }
+
+} // namespace tamp_tests::unit_units_table_test

@@ -4,6 +4,8 @@
 
 #include "engine/wall_contacts.hpp"
 
+namespace tamp_tests::unit_wall_contacts_test {
+
 using namespace tamp;
 
 namespace {
@@ -53,3 +55,5 @@ TEST(WallContacts, RenumberedParticlesKeepTheirContactsInOrder) {
   EXPECT_EQ(wc.normal_force[0], 5.0);
   EXPECT_EQ(wc.touching, (std::vector<std::uint8_t>{1, 1}));
 }
+
+} // namespace tamp_tests::unit_wall_contacts_test

@@ -4,6 +4,8 @@
 
 #include "engine/wall.hpp"
 
+namespace tamp_tests::unit_wall_test {
+
 using namespace tamp;
 using engine::Wall;
 using engine::WallMotion;
@@ -104,3 +106,5 @@ TEST(Wall, MovesAlongItsAxis) {
   EXPECT_NEAR(g.overlap, 1e-4, 1e-15);
   EXPECT_EQ(g.normal, (Vec3{1.0, 0.0, 0.0}));
 }
+
+} // namespace tamp_tests::unit_wall_test
