@@ -128,8 +128,10 @@ template <DampingStiffness Damping>
   }
 }
 
-// contact/tabulated.hpp's evaluate() and ContactTable::at() up to the spring, in three passes: the
-// table's search, the loading and unloading curves as selects, and the arcsine.
+// contact/tabulated.hpp's evaluate() and ContactTable::at() up to the spring. Only the loading
+// lanes need the table (about a fifth of them in the die benchmark: a settled bed's contacts sit
+// on their unloading curves), so they are packed first and the table's search and interpolation
+// run over them alone; then the loading and unloading curves are selects, with the arccosine.
 [[gnu::always_inline]] inline void tabulated_pass(const Tabulated::Params& p,
                                                   PairBatch& b) noexcept {
   const contact::ContactTable& table = *p.table;
@@ -144,35 +146,43 @@ template <DampingStiffness Damping>
   double* const h_max = b.history[0];
   double* const f0 = b.history[1];
   double* const a0 = b.history[2];
+  // The loading lanes, packed: lane[m] is the batch's lane of the m-th (branch-free: every lane is
+  // written at position m, which advances only if it loads).
+  alignas(64) std::uint32_t lane[PairBatch::kCapacity];
+  alignas(64) double f_load[PairBatch::kCapacity], a_load[PairBatch::kCapacity];
+  std::size_t loading_count = 0;
+  for (std::size_t q = 0; q < count; ++q) {
+    lane[loading_count] = static_cast<std::uint32_t>(q);
+    loading_count += b.overlap[q] >= h_max[q] ? 1 : 0;
+    f_load[q] = 0.0, a_load[q] = 0.0; // (read by the selects below, used in loading lanes only)
+  }
   alignas(64) double scale[PairBatch::kCapacity], scaled[PairBatch::kCapacity];
   alignas(64) std::int64_t row[PairBatch::kCapacity];
-#pragma omp simd
-  for (std::size_t q = 0; q < count; ++q) {
-    scale[q] = b.r_eff[q] / table_radius; // geometric similarity
-    scaled[q] = b.overlap[q] / scale[q];  // the overlap of the table's own pair
-    row[q] = 0;
+  for (std::size_t m = 0; m < loading_count; ++m) {
+    const std::size_t q = lane[m];
+    scale[m] = b.r_eff[q] / table_radius; // geometric similarity
+    scaled[m] = b.overlap[q] / scale[m];  // the overlap of the table's own pair
+    row[m] = 0;
   }
   // The first row whose overlap exceeds the scaled one (std::upper_bound's partition point; NaN
   // goes past the end as there): the answer lies in [row, row + len] at every halving.
   for (std::int64_t len = rows; len > 1;) {
     const std::int64_t half = len / 2;
 #pragma omp simd
-    for (std::size_t q = 0; q < count; ++q)
-      row[q] += !(scaled[q] < overlap[row[q] + half]) ? half : 0;
+    for (std::size_t m = 0; m < loading_count; ++m)
+      row[m] += !(scaled[m] < overlap[row[m] + half]) ? half : 0;
     len -= half;
   }
   // ContactTable::at() at the scaled overlap: the segment below the row, the first or the last
-  // one outside the table; scaled back to the contact's pair.
-  alignas(64) double f_load[PairBatch::kCapacity], a_load[PairBatch::kCapacity];
-#pragma omp simd
-  for (std::size_t q = 0; q < count; ++q) {
-    const std::int64_t above = row[q] + (!(scaled[q] < overlap[row[q]]) ? 1 : 0);
+  // one outside the table; scaled back to the contact's pair, and put in the lane's place.
+  for (std::size_t m = 0; m < loading_count; ++m) {
+    const std::int64_t above = row[m] + (!(scaled[m] < overlap[row[m]]) ? 1 : 0);
     const std::int64_t k = std::min(std::max(above, std::int64_t{1}), rows - 1) - 1;
     const double span = overlap[k + 1] - overlap[k];
-    const double t = (scaled[q] - overlap[k]) / span;
-    const double s = scale[q];
-    f_load[q] = (force[k] + t * (force[k + 1] - force[k])) * s * s;
-    a_load[q] = (radius[k] + t * (radius[k + 1] - radius[k])) * s;
+    const double t = (scaled[m] - overlap[k]) / span;
+    const double s = scale[m];
+    f_load[lane[m]] = (force[k] + t * (force[k + 1] - force[k])) * s * s;
+    a_load[lane[m]] = (radius[k] + t * (radius[k + 1] - radius[k])) * s;
   }
   // The unloading curve from the last h_max (the values of a loading lane are not used: its h_u*
   // may be zero and its quotients infinite or NaN, and no floating-point trap is enabled).

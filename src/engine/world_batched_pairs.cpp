@@ -131,10 +131,11 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   }
   finish_tangential_batch(dt, params.coulomb_limit,
                           std::is_same_v<Params, contact::Storakers::Params>, b);
+  // (The springs are stored with the forces, World::compute_pair_forces_batched.) Without rolling
+  // friction the torques are the springs' alone: rolling_torque() would add zeros.
+  if (!(model.rolling_friction > 0.0)) return;
   for (std::size_t q = 0; q < b.size; ++q) {
     const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-    double* xi = c.state[k];
-    xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
     const double fn = b.fn[q];
     const Vec3 ti = Vec3{b.tix[q], b.tiy[q], b.tiz[q]} +
                     contact::rolling_torque(model.rolling_friction, fn, p.radius[i], p.omega[i],
@@ -341,10 +342,8 @@ void World::compute_pair_forces_batched() {
         const Vec3 fj{batch.fx[q], batch.fy[q], batch.fz[q]};
         const Vec3 ti{batch.tix[q], batch.tiy[q], batch.tiz[q]};
         const Vec3 tj{batch.tjx[q], batch.tjy[q], batch.tjz[q]};
-        if (hm_kernel) {
-          double* xi = c.state[k];
-          xi[0] = batch.ox[q], xi[1] = batch.oy[q], xi[2] = batch.oz[q];
-        }
+        double* xi = c.state[k]; // the tangential spring, at the State's start for every law
+        xi[0] = batch.ox[q], xi[1] = batch.oy[q], xi[2] = batch.oz[q];
         c.touching[k] = 1;
         if (shared_[i] | shared_[j]) { // summed below (a private end's results are not read)
           const std::uint32_t r = c.result_row[k];
