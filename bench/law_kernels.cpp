@@ -80,7 +80,7 @@ static void BM_HertzMindlinBatch(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_HertzMindlinBatch)->Arg(16)->Arg(32)->Arg(64);
+BENCHMARK(BM_HertzMindlinBatch)->Arg(16)->Arg(23)->Arg(24)->Arg(31)->Arg(32)->Arg(64);
 
 static void BM_TabulatedBatch(benchmark::State& state) {
   const contact::Tabulated::Params p = cli::benchmark_tabulated(static_cast<int>(state.range(1)));
@@ -98,7 +98,12 @@ static void BM_TabulatedBatch(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_TabulatedBatch)->Args({32, 1})->Args({32, 60})->Args({32, 300});
+BENCHMARK(BM_TabulatedBatch)
+    ->Args({23, 60})
+    ->Args({24, 60})
+    ->Args({32, 1})
+    ->Args({32, 60})
+    ->Args({32, 300});
 
 static void BM_HertzMindlinEvaluate(benchmark::State& state) {
   run_law(state, {cli::peers_hertz_mindlin(), 0.0});

@@ -31,7 +31,7 @@ template <DampingStiffness Damping>
   const double k2_growth = k2_max - k1;
   const double two_beta = 2.0 * p.beta;
   const double kt = p.kt_ratio * k1;
-  const std::size_t count = b.size;
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     const double d = b.overlap[q];
@@ -71,7 +71,7 @@ template <DampingStiffness Damping>
   const double reach_factor = 1.5 * M_PI * p.surface_energy;
   const double k_adh_default = p.k_adh, f0 = p.f0, friction = p.friction;
   const double two_beta = 2.0 * p.beta, mt_n = p.mt * n;
-  const std::size_t count = b.size;
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
   double* const delta_max = b.history[0];
   double* const delta_p = b.history[1];
   double* const k_adh = b.history[2];
@@ -112,7 +112,7 @@ template <DampingStiffness Damping>
     delta_p[q] = virgin ? dp_virgin : dp;
     k_adh[q] = ka;
   }
-  for (std::size_t q = 0; q < count; ++q) {
+  for (std::size_t q = 0; q < b.size; ++q) { // (the contacts alone: scalar calls)
     if (root_kind[q] == 1.0) { // RECONSTRUCTED load-dependent adhesion (contact/eepa.hpp)
       const double dmin_n = root_arg[q];
       k_adh[q] = dmin_n > 0.0 ? reach_of[q] / pow_n(root_n(dmin_n, n), chi) : 0.0;
@@ -142,7 +142,7 @@ template <DampingStiffness Damping>
   const double table_radius = table.table_radius;
   const double two_p0 = 2.0 * p.contact_pressure, e_eff = p.e_eff;
   const double friction = p.friction, kt = p.kt;
-  const std::size_t count = b.size;
+  const std::size_t count = b.size, lanes = b.lanes();
   double* const h_max = b.history[0];
   double* const f0 = b.history[1];
   double* const a0 = b.history[2];
@@ -154,8 +154,9 @@ template <DampingStiffness Damping>
   for (std::size_t q = 0; q < count; ++q) {
     lane[loading_count] = static_cast<std::uint32_t>(q);
     loading_count += b.overlap[q] >= h_max[q] ? 1 : 0;
-    f_load[q] = 0.0, a_load[q] = 0.0; // (read by the selects below, used in loading lanes only)
   }
+  std::fill_n(f_load, lanes, 0.0); // (read by the selects below, used in loading lanes only)
+  std::fill_n(a_load, lanes, 0.0);
   alignas(64) double scale[PairBatch::kCapacity], scaled[PairBatch::kCapacity];
   alignas(64) std::int64_t row[PairBatch::kCapacity];
   for (std::size_t m = 0; m < loading_count; ++m) {
@@ -187,7 +188,7 @@ template <DampingStiffness Damping>
   // The unloading curve from the last h_max (the values of a loading lane are not used: its h_u*
   // may be zero and its quotients infinite or NaN, and no floating-point trap is enabled).
 #pragma omp simd
-  for (std::size_t q = 0; q < count; ++q) {
+  for (std::size_t q = 0; q < lanes; ++q) { // (PairBatch::lanes(): the last vector whole)
     const double h = b.overlap[q];
     const bool loading = h >= h_max[q];
     const double hu_star = two_p0 * a0[q] / e_eff;

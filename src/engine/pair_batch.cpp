@@ -105,7 +105,7 @@ template <CoulombLimit Mode, bool Clip>
 [[gnu::always_inline]] inline void batch_pass(const HertzMindlin::Params& p, double dt,
                                               PairBatch& b) noexcept {
   const double e_eff = p.e_eff, g_eff = p.g_eff, beta = p.beta, friction = p.friction;
-  const std::size_t count = b.size;
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     const Kinematics k = kinematics(b, q);
@@ -173,7 +173,7 @@ void evaluate_hertz_mindlin_batch(const HertzMindlin::Params& params, double dt,
 namespace {
 template <CoulombLimit Mode, bool DropSoft>
 [[gnu::always_inline]] inline void finish_pass(double dt, PairBatch& b) noexcept {
-  const std::size_t count = b.size;
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     const double nx = b.nx[q], ny = b.ny[q], nz = b.nz[q];
@@ -224,7 +224,7 @@ void finish_tangential_batch(double dt, contact::CoulombLimit mode, bool drop_so
 [[gnu::target_clones("avx512f", "avx2", "default")]]
 #endif
 void compute_batch_kinematics(PairBatch& b) noexcept {
-  const std::size_t count = b.size;
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     const Kinematics k = kinematics(b, q);

@@ -20,39 +20,49 @@ namespace tamp::engine {
 struct PairBatch {
   static constexpr std::size_t kCapacity = 64; // ~30 KiB of arrays: stays in the L1 cache
   std::size_t size = 0;
+  // The vectorised loops run over the contacts and the lanes up to the next multiple of the widest
+  // vector (AVX-512: 8 doubles): a loop's remainder runs in narrower vectors and scalars and cost
+  // as much as the whole vectors before it (Hertz-Mindlin, 23 contacts: 452 ns; 24: 276 ns). Those
+  // extra lanes hold what earlier contacts left there, or the zeros the batch is made with (every
+  // array below starts zeroed): finite values or, from zeros, NaN, and no floating-point trap is
+  // enabled. What they compute is never read; loops that store into the engine (histories, forces)
+  // and the laws' scalar loops run over `size` alone.
+  static constexpr std::size_t kLanes = 8;
+  std::size_t lanes() const noexcept { return (size + kLanes - 1) / kLanes * kLanes; }
+  static_assert(kCapacity % kLanes == 0);
 
   // In, per contact: j's position less i's (nearest image), radii, masses, velocities, spins, and
   // (Hertz-Mindlin) the stored tangential spring.
-  alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity];
-  alignas(64) double ri[kCapacity], rj[kCapacity], mi[kCapacity], mj[kCapacity];
-  alignas(64) double vix[kCapacity], viy[kCapacity], viz[kCapacity];
-  alignas(64) double vjx[kCapacity], vjy[kCapacity], vjz[kCapacity];
-  alignas(64) double wix[kCapacity], wiy[kCapacity], wiz[kCapacity];
-  alignas(64) double wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];
-  alignas(64) double xix[kCapacity], xiy[kCapacity], xiz[kCapacity];
+  alignas(64) double dx[kCapacity]{}, dy[kCapacity]{}, dz[kCapacity]{};
+  alignas(64) double ri[kCapacity]{}, rj[kCapacity]{}, mi[kCapacity]{}, mj[kCapacity]{};
+  alignas(64) double vix[kCapacity]{}, viy[kCapacity]{}, viz[kCapacity]{};
+  alignas(64) double vjx[kCapacity]{}, vjy[kCapacity]{}, vjz[kCapacity]{};
+  alignas(64) double wix[kCapacity]{}, wiy[kCapacity]{}, wiz[kCapacity]{};
+  alignas(64) double wjx[kCapacity]{}, wjy[kCapacity]{}, wjz[kCapacity]{};
+  alignas(64) double xix[kCapacity]{}, xiy[kCapacity]{}, xiz[kCapacity]{};
 
   // Out of both kernels: overlap / R*, and the arms from each centre to the contact point.
-  alignas(64) double overlap_ratio[kCapacity];
-  alignas(64) double aix[kCapacity], aiy[kCapacity], aiz[kCapacity];
-  alignas(64) double ajx[kCapacity], ajy[kCapacity], ajz[kCapacity];
+  alignas(64) double overlap_ratio[kCapacity]{};
+  alignas(64) double aix[kCapacity]{}, aiy[kCapacity]{}, aiz[kCapacity]{};
+  alignas(64) double ajx[kCapacity]{}, ajy[kCapacity]{}, ajz[kCapacity]{};
   // Out of the kinematics kernel: what a law sees (contact/kinematics.hpp).
-  alignas(64) double nx[kCapacity], ny[kCapacity], nz[kCapacity];
-  alignas(64) double overlap[kCapacity], overlap_rate[kCapacity];
-  alignas(64) double vtx[kCapacity], vty[kCapacity], vtz[kCapacity];
-  alignas(64) double r_eff[kCapacity], m_eff[kCapacity];
+  alignas(64) double nx[kCapacity]{}, ny[kCapacity]{}, nz[kCapacity]{};
+  alignas(64) double overlap[kCapacity]{}, overlap_rate[kCapacity]{};
+  alignas(64) double vtx[kCapacity]{}, vty[kCapacity]{}, vtz[kCapacity]{};
+  alignas(64) double r_eff[kCapacity]{}, m_eff[kCapacity]{};
   // Out of the Hertz-Mindlin kernel: the force on j, its normal part, the torques on i and j, and
   // the new spring.
-  alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity], fn[kCapacity];
-  alignas(64) double tix[kCapacity], tiy[kCapacity], tiz[kCapacity];
-  alignas(64) double tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
-  alignas(64) double ox[kCapacity], oy[kCapacity], oz[kCapacity];
+  alignas(64) double fx[kCapacity]{}, fy[kCapacity]{}, fz[kCapacity]{}, fn[kCapacity]{};
+  alignas(64) double tix[kCapacity]{}, tiy[kCapacity]{}, tiz[kCapacity]{};
+  alignas(64) double tjx[kCapacity]{}, tjy[kCapacity]{}, tjz[kCapacity]{};
+  alignas(64) double ox[kCapacity]{}, oy[kCapacity]{}, oz[kCapacity]{};
   // In, for finish_tangential_batch: each contact's spring stiffness, damping and Coulomb limit
   // as its law set them (with fn, the law's normal force, and the spring in xi).
-  alignas(64) double kt[kCapacity], ct[kCapacity], limit[kCapacity];
+  alignas(64) double kt[kCapacity]{}, ct[kCapacity]{}, limit[kCapacity]{};
   // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history values
   // (Luding: [0] the largest overlap; the tabulated law: [0] h_max, [1] F0, [2] a0).
   static constexpr std::size_t kHistoryValues = 3;
-  alignas(64) double history[kHistoryValues][kCapacity];
+  alignas(64) double history[kHistoryValues][kCapacity]{};
 };
 
 // Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,
