@@ -2,6 +2,7 @@
 // sliding, fresh and rotated springs, approaching and separating), both Coulomb limits and the
 // tensile clip, every output must have the scalar path's bits.
 #include <gtest/gtest.h>
+#include <limits>
 
 #include "contact/effective.hpp"
 #include "contact/hertz_mindlin.hpp"
@@ -92,7 +93,19 @@ void check_batch(const HertzMindlin::Params& p, std::uint64_t seed) {
     b.wjx[q] = c.wj.x, b.wjy[q] = c.wj.y, b.wjz[q] = c.wj.z;
     b.xix[q] = c.xi.x, b.xiy[q] = c.xi.y, b.xiz[q] = c.xi.z;
   }
+  // The lanes up to the next multiple of 8 (PairBatch::lanes()) are computed too: whatever they
+  // hold must not reach the contacts' results, and no lane past them is written.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_EQ(b.lanes(), 56u);
+  for (std::size_t q = b.size; q < b.lanes(); ++q) {
+    for (double* in : {b.dx, b.dy, b.dz, b.vix, b.viy, b.viz, b.wix, b.wiy, b.wiz, b.xix})
+      in[q] = nan;
+    b.ri[q] = 0.0, b.rj[q] = -1e300, b.mi[q] = 0.0, b.mj[q] = 1e300;
+  }
+  for (std::size_t q = b.lanes(); q < engine::PairBatch::kCapacity; ++q) b.fx[q] = 123.0;
   engine::evaluate_hertz_mindlin_batch(p, dt, b);
+  for (std::size_t q = b.lanes(); q < engine::PairBatch::kCapacity; ++q)
+    EXPECT_EQ(b.fx[q], 123.0) << "lane " << q << " is past the last vector: not written";
   int sliding = 0;
   for (std::size_t q = 0; q < b.size; ++q) {
     const Reference r = scalar_path(p, contacts[q], dt);
