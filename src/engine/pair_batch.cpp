@@ -1,5 +1,6 @@
 #include "engine/pair_batch.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 // Clang reports an `omp simd` loop it could not vectorise (the fuzz build's coverage
@@ -236,6 +237,37 @@ void compute_batch_kinematics(PairBatch& b) noexcept {
     b.vtx[q] = k.vtx, b.vty[q] = k.vty, b.vtz[q] = k.vtz;
     b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
     b.overlap_ratio[q] = k.overlap / k.r_eff;
+  }
+}
+
+namespace {
+// contact::rolling_torque() at one end (spin w, radius r, moment of inertia i) with mu_r > 0,
+// added to the end's torque t: the same operations, its early returns as a select.
+[[gnu::always_inline]] inline void add_rolling(double mu_r, double dt, double fn, double wx,
+                                               double wy, double wz, double r, double i, double& tx,
+                                               double& ty, double& tz) noexcept {
+  const double w = std::sqrt(wx * wx + wy * wy + wz * wz);
+  const double magnitude = std::min(mu_r * fn * r, i * w / dt);
+  const double s = -magnitude / w;
+  const bool rolls = !(fn <= 0.0) && w != 0.0; // (else rolling_torque() returns zero)
+  tx = tx + (rolls ? wx * s : 0.0);
+  ty = ty + (rolls ? wy * s : 0.0);
+  tz = tz + (rolls ? wz * s : 0.0);
+}
+} // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void add_rolling_torques_batch(double mu_r, double dt, PairBatch& b) noexcept {
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const double fn = b.fn[q];
+    add_rolling(mu_r, dt, fn, b.wix[q], b.wiy[q], b.wiz[q], b.ri[q], b.inertia_i[q], b.tix[q],
+                b.tiy[q], b.tiz[q]);
+    add_rolling(mu_r, dt, fn, b.wjx[q], b.wjy[q], b.wjz[q], b.rj[q], b.inertia_j[q], b.tjx[q],
+                b.tjy[q], b.tjz[q]);
   }
 }
 

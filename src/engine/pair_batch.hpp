@@ -59,6 +59,8 @@ struct PairBatch {
   // In, for finish_tangential_batch: each contact's spring stiffness, damping and Coulomb limit
   // as its law set them (with fn, the law's normal force, and the spring in xi).
   alignas(64) double kt[kCapacity]{}, ct[kCapacity]{}, limit[kCapacity]{};
+  // In, for add_rolling_torques_batch: the moments of inertia of i and j.
+  alignas(64) double inertia_i[kCapacity]{}, inertia_j[kCapacity]{};
   // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history values
   // (Luding: [0] the largest overlap; the tabulated law: [0] h_max, [1] F0, [2] a0).
   static constexpr std::size_t kHistoryValues = 3;
@@ -77,6 +79,11 @@ void evaluate_hertz_mindlin_batch(const contact::HertzMindlin::Params& params, d
 // tangential force and its spring restarts from zero, as the law does it.
 void finish_tangential_batch(double dt, contact::CoulombLimit mode, bool drop_soft_springs,
                              PairBatch& batch) noexcept;
+
+// After a kernel that set fn and the arms' torques: rolling friction mu_r > 0 of constant torque
+// (contact/rolling/constant_torque.hpp) added to the torques on i and j, from the spins, radii
+// and moments of inertia in the batch, as rolling_torque() and the scalar path compute it.
+void add_rolling_torques_batch(double mu_r, double dt, PairBatch& batch) noexcept;
 
 // The kinematics of contacts 0 .. batch.size-1, for any law.
 void compute_batch_kinematics(PairBatch& batch) noexcept;

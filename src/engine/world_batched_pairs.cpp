@@ -78,6 +78,20 @@ void evaluate_normal_part_batched(const std::array<std::size_t, N>& offsets, Nor
   std::fill_n(opened, b.size, std::uint8_t{0});
 }
 
+// The batch's torques (its kernels': the arms' alone) with the model's rolling friction added, as
+// the scalar path adds it to each. Without rolling friction they stay as they are: rolling_torque()
+// would add zeros.
+void add_rolling_torques(const contact::ContactModel& model, PairBatch& b,
+                         const std::uint32_t* slot, const ContactStore& c, const ParticleStore& p,
+                         double dt) {
+  if (!(model.rolling_friction > 0.0)) return;
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const std::uint32_t k = slot[q];
+    b.inertia_i[q] = p.inertia[c.pairs[k].i], b.inertia_j[q] = p.inertia[c.pairs[k].j];
+  }
+  add_rolling_torques_batch(model.rolling_friction, dt, b);
+}
+
 // Law I (an alternative of contact::Law) for the batch's contacts, from the kinematics kernel's
 // output, as World::compute_pair_forces evaluates it; `opened[q]` = 1 where a cohesive contact
 // was pulled beyond its range (it gets no force). The tangential springs are computed for the
@@ -131,21 +145,8 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   }
   finish_tangential_batch(dt, params.coulomb_limit,
                           std::is_same_v<Params, contact::Storakers::Params>, b);
-  // (The springs are stored with the forces, World::compute_pair_forces_batched.) Without rolling
-  // friction the torques are the springs' alone: rolling_torque() would add zeros.
-  if (!(model.rolling_friction > 0.0)) return;
-  for (std::size_t q = 0; q < b.size; ++q) {
-    const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-    const double fn = b.fn[q];
-    const Vec3 ti = Vec3{b.tix[q], b.tiy[q], b.tiz[q]} +
-                    contact::rolling_torque(model.rolling_friction, fn, p.radius[i], p.omega[i],
-                                            p.inertia[i], dt);
-    const Vec3 tj = Vec3{b.tjx[q], b.tjy[q], b.tjz[q]} +
-                    contact::rolling_torque(model.rolling_friction, fn, p.radius[j], p.omega[j],
-                                            p.inertia[j], dt);
-    b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
-    b.tjx[q] = tj.x, b.tjy[q] = tj.y, b.tjz[q] = tj.z;
-  }
+  // (The springs are stored with the forces, World::compute_pair_forces_batched.)
+  add_rolling_torques(model, b, slot, c, p, dt);
 }
 
 void evaluate_any_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
@@ -253,9 +254,9 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
 void World::compute_pair_forces_batched() {
   const contact::ContactModel& model = models_[static_cast<std::size_t>(uniform_pair_model_)];
   const auto* hertz_mindlin = std::get_if<contact::HertzMindlin::Params>(&model.law);
-  // The whole of Hertz-Mindlin in one kernel, without rolling friction; any other law (and
-  // Hertz-Mindlin with it) through the kinematics kernel and the law's own function.
-  const bool hm_kernel = hertz_mindlin && model.rolling_friction == 0.0;
+  // The whole of Hertz-Mindlin in one kernel (its rolling friction added after it); any other law
+  // through the kinematics kernel and the law's own function.
+  const bool hm_kernel = hertz_mindlin != nullptr;
   const bool cohesive = model.acts_beyond_contact();
   auto& p = particles;
   auto& c = contacts_;
@@ -323,6 +324,7 @@ void World::compute_pair_forces_batched() {
       batch.size = n;
       if (hm_kernel) {
         evaluate_hertz_mindlin_batch(*hertz_mindlin, dt, batch);
+        add_rolling_torques(model, batch, slot, c, p, dt);
       } else {
         compute_batch_kinematics(batch);
         evaluate_any_law(model, batch, slot, c, p, dt, opened);

@@ -276,6 +276,14 @@ io::Model case_with_pair_law(const std::string& law, const std::string& name,
   return io::load_case(file.string());
 }
 
+// Hertz-Mindlin with rolling friction: the whole-law kernel, the rolling torques added after it.
+// (Release only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsWithRollingFriction) {
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
+      "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.01",
+      "tamp_fast_rolling.toml"));
+}
+
 // A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists
 // (Release only, for CI time.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {

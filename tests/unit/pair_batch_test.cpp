@@ -154,4 +154,63 @@ TEST(PairBatch, AnEmptyBatchWritesNothing) {
   EXPECT_EQ(b.fx[0], 123.0);
 }
 
+// Rolling friction added to a batch's torques: contact::rolling_torque()'s bits at both ends, on
+// rolling, resting (no spin), unloaded (fn <= 0) and capped (the spin's own limit) contacts.
+TEST(PairBatch, RollingTorquesGiveRollingTorquesBits) {
+  Rng rng(21);
+  const double mu_r = 0.01, dt = 2.5e-6;
+  engine::PairBatch b;
+  b.size = 45;
+  struct End {
+    Vec3 w, t;
+    double r, inertia;
+  };
+  std::vector<End> ends_i, ends_j;
+  std::vector<double> fns;
+  int capped = 0, rolling = 0;
+  auto draw_end = [&] {
+    End e;
+    const double kind = rng.uniform();
+    const double spin = kind < 0.3 ? 1e-3 : 200.0; // slow ends are capped by their spin
+    e.w = kind < 0.1
+              ? Vec3{}
+              : Vec3{rng.uniform(-spin, spin), rng.uniform(-spin, spin), rng.uniform(-spin, spin)};
+    e.t = {rng.uniform(-1e-6, 1e-6), rng.uniform(-1e-6, 1e-6), rng.uniform(-1e-6, 1e-6)};
+    e.r = rng.uniform(2e-4, 6e-4);
+    e.inertia = 0.4 * rng.uniform(1e-7, 1e-6) * e.r * e.r;
+    return e;
+  };
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const End ei = draw_end(), ej = draw_end();
+    const double u = rng.uniform();
+    const double fn = u < 0.1 ? 0.0 : u < 0.2 ? -1e-3 : rng.uniform(1e-4, 1.0);
+    ends_i.push_back(ei), ends_j.push_back(ej), fns.push_back(fn);
+    b.fn[q] = fn;
+    b.wix[q] = ei.w.x, b.wiy[q] = ei.w.y, b.wiz[q] = ei.w.z;
+    b.wjx[q] = ej.w.x, b.wjy[q] = ej.w.y, b.wjz[q] = ej.w.z;
+    b.tix[q] = ei.t.x, b.tiy[q] = ei.t.y, b.tiz[q] = ei.t.z;
+    b.tjx[q] = ej.t.x, b.tjy[q] = ej.t.y, b.tjz[q] = ej.t.z;
+    b.ri[q] = ei.r, b.rj[q] = ej.r, b.inertia_i[q] = ei.inertia, b.inertia_j[q] = ej.inertia;
+  }
+  engine::add_rolling_torques_batch(mu_r, dt, b);
+  for (std::size_t q = 0; q < b.size; ++q) {
+    const Vec3 ti = ends_i[q].t + contact::rolling_torque(mu_r, fns[q], ends_i[q].r, ends_i[q].w,
+                                                          ends_i[q].inertia, dt);
+    const Vec3 tj = ends_j[q].t + contact::rolling_torque(mu_r, fns[q], ends_j[q].r, ends_j[q].w,
+                                                          ends_j[q].inertia, dt);
+    const double got[] = {b.tix[q], b.tiy[q], b.tiz[q], b.tjx[q], b.tjy[q], b.tjz[q]};
+    const double want[] = {ti.x, ti.y, ti.z, tj.x, tj.y, tj.z};
+    for (std::size_t v = 0; v < std::size(got); ++v)
+      EXPECT_TRUE(same_bits(got[v], want[v]))
+          << "contact " << q << " output " << v << ": " << got[v] << " vs " << want[v];
+    const double w = norm(ends_i[q].w);
+    if (fns[q] > 0.0 && w > 0.0) {
+      ++rolling;
+      capped += ends_i[q].inertia * w / dt < mu_r * fns[q] * ends_i[q].r ? 1 : 0;
+    }
+  }
+  EXPECT_GT(rolling, 10);
+  EXPECT_GT(capped, 0) << "no end capped by its spin: the test would miss that branch";
+}
+
 } // namespace tamp_tests::unit_pair_batch_test
