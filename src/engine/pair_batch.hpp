@@ -2,10 +2,11 @@
 // Touching particle pairs gathered into a batch, as a structure of arrays, so that the compiler
 // evaluates several contacts per instruction (SSE2: 2, AVX2: 4, AVX-512: 8 doubles).
 //
-// Three kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
+// Four kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
 // for every other law, whose normal force the engine then takes from a batched normal part
-// (engine/normal_batch.hpp: Luding, tabulated) or contact by contact from the law's own function;
-// and the tangential springs, forces and torques of those laws. All three are written branch-free:
+// (engine/normal_batch.hpp: Luding, tabulated, EEPA at 3/2) or contact by contact from the law's
+// own function; the tangential springs, forces and torques of those laws; and the rolling
+// torques, for any law. All four are written branch-free:
 // every operation is the scalar path's (World::compute_pair_forces, the laws' evaluate(),
 // tangential_spring()), in the same order and without contraction into fused multiply-adds, so a
 // batch gives the scalar path's bits exactly (tests/unit/ pair_batch_test.cpp, and the die
@@ -21,7 +22,7 @@ struct PairBatch {
   static constexpr std::size_t kCapacity = 64; // ~30 KiB of arrays: stays in the L1 cache
   std::size_t size = 0;
   // The vectorised loops run over the contacts and the lanes up to the next multiple of the widest
-  // vector (AVX-512: 8 doubles): a loop's remainder runs in narrower vectors and scalars and cost
+  // vector (AVX-512: 8 doubles): a loop's remainder runs in narrower vectors and scalars, costing
   // as much as the whole vectors before it (Hertz-Mindlin, 23 contacts: 452 ns; 24: 276 ns). Those
   // extra lanes hold what earlier contacts left there, or the zeros the batch is made with (every
   // array below starts zeroed): finite values or, from zeros, NaN, and no floating-point trap is
@@ -68,7 +69,7 @@ struct PairBatch {
 };
 
 // Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,
-// without rolling friction.
+// without rolling friction (add_rolling_torques_batch adds it).
 void evaluate_hertz_mindlin_batch(const contact::HertzMindlin::Params& params, double dt,
                                   PairBatch& batch) noexcept;
 
