@@ -359,6 +359,11 @@ void World::compute_wall_forces() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
     WallContacts& wc = wall_contacts_[w];
+    if (const contact::ContactModel* batched = batched_wall_model(wall)) {
+      max_overlap_ratio_ =
+          std::max(max_overlap_ratio_, compute_wall_forces_batched(wall, wc, *batched));
+      continue;
+    }
     const Vec3 v_wall = wall.velocity();
     double worst = 0.0;
     // Only the particles with an entry can touch the wall.

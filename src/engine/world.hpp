@@ -156,6 +156,13 @@ private:
   std::vector<double> thread_seconds_, thread_work_; // measured since the last split
   int shared_threads_ = 0;
   void compute_wall_forces();
+  // A wall's fast path (engine/world_batched_walls.cpp): its model if every particle material
+  // meets the wall with that one and it holds nothing beyond contact, else null (the scalar loop);
+  // the wall's forces by batches, returning the largest overlap ratio.
+  const contact::ContactModel* batched_wall_model(const Wall& wall) const;
+  double compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
+                                     const contact::ContactModel& model);
+  std::vector<std::uint8_t> material_present_; // per material: a particle has it (at the rebuild)
   // Each wall's entries (WallContacts): the particles that may touch it before the next
   // neighbour-list build (within one skin of it at that build), or every particle where a
   // contact may hold beyond any fixed reach (cohesive laws) and on the reference paths.

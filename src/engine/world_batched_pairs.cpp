@@ -15,34 +15,12 @@
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
 #include "engine/pair_selection.hpp"
+#include "engine/spring_later.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
 
 namespace {
-// The spring policy of the laws' evaluate() (contact/tangential/spring.hpp) that leaves the spring
-// to finish_tangential_batch: it records what the law passes in and returns the spring unchanged
-// and no force, which the batch then replaces.
-struct SpringLater {
-  PairBatch* b;
-  std::size_t q;
-  contact::TangentialResult operator()(const Vec3& xi_old, const Vec3&, const Vec3&, double,
-                                       double kt, double ct, double f_limit,
-                                       contact::CoulombLimit) const noexcept {
-    b->xix[q] = xi_old.x, b->xiy[q] = xi_old.y, b->xiz[q] = xi_old.z;
-    b->kt[q] = kt, b->ct[q] = ct, b->limit[q] = f_limit;
-    return {Vec3{}, xi_old};
-  }
-};
-
-// Whether a law's evaluate() takes a spring policy. Every law does, and uses the result only as
-// its tangential force and new spring, with the spring the first word of the State (Storakers'
-// law drops the spring where its stiffness vanishes: finish_tangential_batch drops the same).
-template <class Params, class State>
-constexpr bool defers_spring = requires(const Params& p, const State& s, contact::Kinematics k) {
-  contact::evaluate(p, s, k, SpringLater{});
-};
-
 // What a law sees of batch contact q, from the kinematics kernel's output.
 contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) noexcept {
   contact::Kinematics kin;
@@ -173,7 +151,8 @@ void evaluate_any_law(const contact::ContactModel& model, PairBatch& b, const st
 
 void World::find_uniform_pair_model() {
   uniform_pair_model_ = -1;
-  std::vector<std::uint8_t> present(n_materials_, 0);
+  std::vector<std::uint8_t>& present = material_present_; // (the walls' batched path reads it)
+  present.assign(n_materials_, 0);
   for (const std::uint16_t m : particles.material) present[m] = 1;
   int common = -1;
   for (std::size_t a = 0; a < n_materials_; ++a)

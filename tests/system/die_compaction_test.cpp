@@ -262,8 +262,13 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBits) {
 // `normal =` on), the powder's material given the lines `material` too, written to `name` in the
 // test folder.
 io::Model case_with_pair_law(const std::string& law, const std::string& name,
-                             const std::string& material = "") {
+                             const std::string& material = "", const std::string& wall_law = "") {
   std::string text = test::read_text(kCase);
+  if (!wall_law.empty()) // the powder-steel contacts (the walls')
+    text = test::replaced(
+        text,
+        "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.3\nrolling_friction = 0.0",
+        wall_law);
   text = test::replaced(text, "count = 400", "count = 200");
   if (!material.empty())
     text = test::replaced(text, "poisson_ratio = 0.3\n\n[materials.steel]",
@@ -276,12 +281,13 @@ io::Model case_with_pair_law(const std::string& law, const std::string& name,
   return io::load_case(file.string());
 }
 
-// Hertz-Mindlin with rolling friction: the whole-law kernel, the rolling torques added after it.
-// (Release only, for CI time.)
+// Hertz-Mindlin with rolling friction, at the walls too: the whole-law kernel, the rolling torques
+// added after it; the walls' batches. (Release only, for CI time.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsWithRollingFriction) {
   expect_fast_paths_give_the_reference_bits(case_with_pair_law(
       "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.01",
-      "tamp_fast_rolling.toml"));
+      "tamp_fast_rolling.toml", "",
+      "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.3\nrolling_friction = 0.02"));
 }
 
 // A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists

@@ -1,0 +1,36 @@
+#pragma once
+// What the batched paths (engine/world_batched_pairs.cpp, engine/world_batched_walls.cpp) hand a
+// law's evaluate() as its spring policy, so that the springs of a whole batch are computed
+// afterwards by finish_tangential_batch (engine/pair_batch.hpp).
+#include <cstddef>
+
+#include "contact/contact_model.hpp"
+#include "contact/tangential/spring.hpp"
+#include "engine/pair_batch.hpp"
+
+namespace tamp::engine {
+
+// The spring policy of the laws' evaluate() (contact/tangential/spring.hpp) that leaves the spring
+// to finish_tangential_batch: it records what the law passes in and returns the spring unchanged
+// and no force, which the batch then replaces.
+struct SpringLater {
+  PairBatch* b;
+  std::size_t q;
+  contact::TangentialResult operator()(const Vec3& xi_old, const Vec3&, const Vec3&, double,
+                                       double kt, double ct, double f_limit,
+                                       contact::CoulombLimit) const noexcept {
+    b->xix[q] = xi_old.x, b->xiy[q] = xi_old.y, b->xiz[q] = xi_old.z;
+    b->kt[q] = kt, b->ct[q] = ct, b->limit[q] = f_limit;
+    return {Vec3{}, xi_old};
+  }
+};
+
+// Whether a law's evaluate() takes a spring policy. Every law does, and uses the result only as
+// its tangential force and new spring, with the spring the first word of the State (Storakers'
+// law drops the spring where its stiffness vanishes: finish_tangential_batch drops the same).
+template <class Params, class State>
+constexpr bool defers_spring = requires(const Params& p, const State& s, contact::Kinematics k) {
+  contact::evaluate(p, s, k, SpringLater{});
+};
+
+} // namespace tamp::engine

@@ -1,0 +1,146 @@
+// The fast path of one wall's forces, for a wall whose particles all meet it with one law that
+// holds nothing beyond contact: each run of 64 of its entries finds which touch (scalar: the gap
+// and the sphere-wall kinematics, engine/contact_geometry.hpp), evaluates the law's normal part
+// contact by contact, then the tangential springs and the rolling torques of the whole run in
+// the batch kernels (engine/pair_batch.hpp). The results are World::compute_wall_forces' scalar
+// loop's, bit for bit: the same operations in the same order, and each particle meets a wall once.
+#include <algorithm>
+#include <cstddef>
+#include <new>
+#include <omp.h>
+#include <type_traits>
+#include <variant>
+
+#include "engine/contact_geometry.hpp"
+#include "engine/pair_batch.hpp"
+#include "engine/spring_later.hpp"
+#include "engine/world.hpp"
+
+namespace tamp::engine {
+
+namespace {
+// Law I (an alternative of contact::Law) for the batch's wall contacts: the normal part and the
+// law's new history, the spring left to finish_tangential_batch; the stiffness per contact.
+template <std::size_t I>
+void evaluate_wall_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* entry,
+                       WallContacts& wc, double dt, double* stiffness) {
+  using Params = std::variant_alternative_t<I, contact::Law>;
+  using State = typename Params::Law::State;
+  static_assert(defers_spring<Params, State>, "the law's evaluate() must take a spring policy");
+  static_assert(offsetof(State, xi) == 0, "the batch writes the spring at the slot's start");
+  const Params& params = *std::get_if<I>(&model.law);
+  for (std::size_t q = 0; q < b.size; ++q) {
+    contact::Kinematics kin;
+    kin.overlap = b.overlap[q];
+    kin.overlap_rate = b.overlap_rate[q];
+    kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
+    kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
+    kin.r_eff = b.r_eff[q];
+    kin.m_eff = b.m_eff[q];
+    kin.dt = dt;
+    State& s = *std::launder(reinterpret_cast<State*>(wc.state[entry[q]]));
+    const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q});
+    contact::copy_state(next, s);
+    b.fn[q] = f.normal;
+    stiffness[q] = f.stiffness;
+  }
+  finish_tangential_batch(dt, params.coulomb_limit,
+                          std::is_same_v<Params, contact::Storakers::Params>, b);
+}
+
+void evaluate_any_wall_law(const contact::ContactModel& model, PairBatch& b,
+                           const std::uint32_t* entry, WallContacts& wc, double dt,
+                           double* stiffness) {
+  static_assert(std::variant_size_v<contact::Law> == 7, "add the new law to this switch");
+  switch (model.law.index()) {
+  case 0:
+    return evaluate_wall_law<0>(model, b, entry, wc, dt, stiffness);
+  case 1:
+    return evaluate_wall_law<1>(model, b, entry, wc, dt, stiffness);
+  case 2:
+    return evaluate_wall_law<2>(model, b, entry, wc, dt, stiffness);
+  case 3:
+    return evaluate_wall_law<3>(model, b, entry, wc, dt, stiffness);
+  case 4:
+    return evaluate_wall_law<4>(model, b, entry, wc, dt, stiffness);
+  case 5:
+    return evaluate_wall_law<5>(model, b, entry, wc, dt, stiffness);
+  default:
+    return evaluate_wall_law<6>(model, b, entry, wc, dt, stiffness);
+  }
+}
+} // namespace
+
+const contact::ContactModel* World::batched_wall_model(const Wall& wall) const {
+  if (reference_only_ || !wall.active || material_present_.size() != n_materials_) return nullptr;
+  const contact::ContactModel* common = nullptr;
+  for (std::size_t a = 0; a < n_materials_; ++a) {
+    if (!material_present_[a]) continue;
+    const contact::ContactModel* m = &model(static_cast<std::uint16_t>(a), wall.material);
+    if (common != nullptr && m != common) return nullptr; // two laws at this wall
+    common = m;
+  }
+  // Contacts held apart (cohesive laws) stay with the scalar loop.
+  return common != nullptr && !common->acts_beyond_contact() ? common : nullptr;
+}
+
+double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
+                                          const contact::ContactModel& model) {
+  auto& p = particles;
+  const double dt = settings_.dt;
+  const Vec3 v_wall = wall.velocity();
+  const std::size_t count = wc.size();
+  const std::size_t runs = (count + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
+  double worst = 0.0;
+#pragma omp parallel reduction(max : worst) if (count >= kParallelMin)
+  {
+    PairBatch b; // per thread, on its stack
+    std::uint32_t entry[PairBatch::kCapacity];
+    double stiffness[PairBatch::kCapacity];
+#pragma omp for schedule(static)
+    for (std::size_t run = 0; run < runs; ++run) {
+      const std::size_t end = std::min(count, (run + 1) * PairBatch::kCapacity);
+      std::size_t n = 0;
+      for (std::size_t e = run * PairBatch::kCapacity; e < end; ++e) {
+        const std::size_t i = wc.particle[e];
+        const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
+        if (!g.touching) {
+          if (wc.touching[e]) wc.open(e);
+          continue;
+        }
+        // The particle is body i, the wall body j (R = infinity, m = infinity).
+        const SphereWall s = sphere_wall(g, v_wall, p.radius[i], p.v[i], p.omega[i], p.mass[i], dt);
+        worst = std::max(worst, g.overlap / s.kin.r_eff);
+        entry[n] = static_cast<std::uint32_t>(e);
+        b.overlap[n] = s.kin.overlap, b.overlap_rate[n] = s.kin.overlap_rate;
+        b.nx[n] = s.kin.normal.x, b.ny[n] = s.kin.normal.y, b.nz[n] = s.kin.normal.z;
+        b.vtx[n] = s.kin.v_tangential.x, b.vty[n] = s.kin.v_tangential.y;
+        b.vtz[n] = s.kin.v_tangential.z;
+        b.r_eff[n] = s.kin.r_eff, b.m_eff[n] = s.kin.m_eff;
+        b.aix[n] = s.arm_i.x, b.aiy[n] = s.arm_i.y, b.aiz[n] = s.arm_i.z;
+        b.ri[n] = p.radius[i], b.inertia_i[n] = p.inertia[i];
+        b.wix[n] = p.omega[i].x, b.wiy[n] = p.omega[i].y, b.wiz[n] = p.omega[i].z;
+        ++n;
+      }
+      b.size = n;
+      evaluate_any_wall_law(model, b, entry, wc, dt, stiffness);
+      // The j side of the batch (the wall's) is computed too and not read.
+      if (model.rolling_friction > 0.0) add_rolling_torques_batch(model.rolling_friction, dt, b);
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t e = entry[q], i = wc.particle[e];
+        double* xi = wc.state[e]; // the tangential spring, at the State's start for every law
+        xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
+        wc.touching[e] = 1;
+        const Vec3 f_wall{b.fx[q], b.fy[q], b.fz[q]};
+        wc.force_on_wall[e] = f_wall;
+        wc.normal_force[e] = b.fn[q];
+        wc.stiffness[e] = stiffness[q];
+        p.force[i] -= f_wall;
+        p.torque[i] += Vec3{b.tix[q], b.tiy[q], b.tiz[q]};
+      }
+    }
+  }
+  return worst;
+}
+
+} // namespace tamp::engine
