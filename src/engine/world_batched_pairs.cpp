@@ -12,28 +12,15 @@
 
 #include "contact/rolling/constant_torque.hpp"
 
+#include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
 #include "engine/pair_selection.hpp"
-#include "engine/spring_later.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
 
 namespace {
-// What a law sees of batch contact q, from the kinematics kernel's output.
-contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) noexcept {
-  contact::Kinematics kin;
-  kin.overlap = b.overlap[q];
-  kin.overlap_rate = b.overlap_rate[q];
-  kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
-  kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
-  kin.r_eff = b.r_eff[q];
-  kin.m_eff = b.m_eff[q];
-  kin.dt = dt;
-  return kin;
-}
-
 // A law whose normal part runs batched (engine/normal_batch.hpp), for the batch's contacts: the
 // spring (the State's first three words) and the history values at the given byte offsets of the
 // State into the batch, `normal_part()`, and the history values back (the springs are stored

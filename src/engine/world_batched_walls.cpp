@@ -12,8 +12,8 @@
 #include <variant>
 
 #include "engine/contact_geometry.hpp"
+#include "engine/law_in_batch.hpp"
 #include "engine/pair_batch.hpp"
-#include "engine/spring_later.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
@@ -30,14 +30,7 @@ void evaluate_wall_law(const contact::ContactModel& model, PairBatch& b, const s
   static_assert(offsetof(State, xi) == 0, "the batch writes the spring at the slot's start");
   const Params& params = *std::get_if<I>(&model.law);
   for (std::size_t q = 0; q < b.size; ++q) {
-    contact::Kinematics kin;
-    kin.overlap = b.overlap[q];
-    kin.overlap_rate = b.overlap_rate[q];
-    kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
-    kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
-    kin.r_eff = b.r_eff[q];
-    kin.m_eff = b.m_eff[q];
-    kin.dt = dt;
+    const contact::Kinematics kin = kinematics_of(b, q, dt);
     State& s = *std::launder(reinterpret_cast<State*>(wc.state[entry[q]]));
     const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q});
     contact::copy_state(next, s);

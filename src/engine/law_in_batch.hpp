@@ -1,7 +1,7 @@
 #pragma once
 // What the batched paths (engine/world_batched_pairs.cpp, engine/world_batched_walls.cpp) hand a
-// law's evaluate() as its spring policy, so that the springs of a whole batch are computed
-// afterwards by finish_tangential_batch (engine/pair_batch.hpp).
+// law's evaluate(): a batch contact's kinematics, and a spring policy that leaves the springs of
+// the whole batch to finish_tangential_batch (engine/pair_batch.hpp).
 #include <cstddef>
 
 #include "contact/contact_model.hpp"
@@ -9,6 +9,19 @@
 #include "engine/pair_batch.hpp"
 
 namespace tamp::engine {
+
+// What a law sees of batch contact q, from the kinematics kernel's output (or the walls' own).
+inline contact::Kinematics kinematics_of(const PairBatch& b, std::size_t q, double dt) noexcept {
+  contact::Kinematics kin;
+  kin.overlap = b.overlap[q];
+  kin.overlap_rate = b.overlap_rate[q];
+  kin.normal = {b.nx[q], b.ny[q], b.nz[q]};
+  kin.v_tangential = {b.vtx[q], b.vty[q], b.vtz[q]};
+  kin.r_eff = b.r_eff[q];
+  kin.m_eff = b.m_eff[q];
+  kin.dt = dt;
+  return kin;
+}
 
 // The spring policy of the laws' evaluate() (contact/tangential/spring.hpp) that leaves the spring
 // to finish_tangential_batch: it records what the law passes in and returns the spring unchanged
