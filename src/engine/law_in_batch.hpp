@@ -3,6 +3,9 @@
 // law's evaluate(): a batch contact's kinematics, and a spring policy that leaves the springs of
 // the whole batch to finish_tangential_batch (engine/pair_batch.hpp).
 #include <cstddef>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "contact/contact_model.hpp"
 #include "contact/tangential/spring.hpp"
@@ -37,6 +40,15 @@ struct SpringLater {
     return {Vec3{}, xi_old};
   }
 };
+
+// Calls f(std::integral_constant<std::size_t, I>{}) for I = law.index(): the batched paths' code
+// for each law, instantiated once per alternative of contact::Law (new laws included).
+template <class F> void for_law_alternative(const contact::Law& law, F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (void)((law.index() == I ? (f(std::integral_constant<std::size_t, I>{}), true) : false) || ...);
+  }
+  (std::make_index_sequence<std::variant_size_v<contact::Law>>{});
+}
 
 // Whether a law's evaluate() takes a spring policy. Every law does, and uses the result only as
 // its tangential force and new spring, with the spring the first word of the State (Storakers'

@@ -114,26 +114,6 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   add_rolling_torques(model, b, slot, c, p, dt);
 }
 
-void evaluate_any_law(const contact::ContactModel& model, PairBatch& b, const std::uint32_t* slot,
-                      ContactStore& c, const ParticleStore& p, double dt, std::uint8_t* opened) {
-  static_assert(std::variant_size_v<contact::Law> == 7, "add the new law to this switch");
-  switch (model.law.index()) {
-  case 0:
-    return evaluate_law<0>(model, b, slot, c, p, dt, opened);
-  case 1:
-    return evaluate_law<1>(model, b, slot, c, p, dt, opened);
-  case 2:
-    return evaluate_law<2>(model, b, slot, c, p, dt, opened);
-  case 3:
-    return evaluate_law<3>(model, b, slot, c, p, dt, opened);
-  case 4:
-    return evaluate_law<4>(model, b, slot, c, p, dt, opened);
-  case 5:
-    return evaluate_law<5>(model, b, slot, c, p, dt, opened);
-  default:
-    return evaluate_law<6>(model, b, slot, c, p, dt, opened);
-  }
-}
 } // namespace
 
 void World::find_uniform_pair_model() {
@@ -293,7 +273,9 @@ void World::compute_pair_forces_batched() {
         add_rolling_torques(model, batch, slot, c, p, dt);
       } else {
         compute_batch_kinematics(batch);
-        evaluate_any_law(model, batch, slot, c, p, dt, opened);
+        for_law_alternative(model.law, [&](auto law) {
+          evaluate_law<decltype(law)::value>(model, batch, slot, c, p, dt, opened);
+        });
       }
       std::size_t broken = 0;
       // Store the results; add them to the particles this thread owns, in pair order.

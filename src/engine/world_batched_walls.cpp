@@ -41,27 +41,6 @@ void evaluate_wall_law(const contact::ContactModel& model, PairBatch& b, const s
                           std::is_same_v<Params, contact::Storakers::Params>, b);
 }
 
-void evaluate_any_wall_law(const contact::ContactModel& model, PairBatch& b,
-                           const std::uint32_t* entry, WallContacts& wc, double dt,
-                           double* stiffness) {
-  static_assert(std::variant_size_v<contact::Law> == 7, "add the new law to this switch");
-  switch (model.law.index()) {
-  case 0:
-    return evaluate_wall_law<0>(model, b, entry, wc, dt, stiffness);
-  case 1:
-    return evaluate_wall_law<1>(model, b, entry, wc, dt, stiffness);
-  case 2:
-    return evaluate_wall_law<2>(model, b, entry, wc, dt, stiffness);
-  case 3:
-    return evaluate_wall_law<3>(model, b, entry, wc, dt, stiffness);
-  case 4:
-    return evaluate_wall_law<4>(model, b, entry, wc, dt, stiffness);
-  case 5:
-    return evaluate_wall_law<5>(model, b, entry, wc, dt, stiffness);
-  default:
-    return evaluate_wall_law<6>(model, b, entry, wc, dt, stiffness);
-  }
-}
 } // namespace
 
 const contact::ContactModel* World::batched_wall_model(const Wall& wall) const {
@@ -116,7 +95,9 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
         ++n;
       }
       b.size = n;
-      evaluate_any_wall_law(model, b, entry, wc, dt, stiffness);
+      for_law_alternative(model.law, [&](auto law) {
+        evaluate_wall_law<decltype(law)::value>(model, b, entry, wc, dt, stiffness);
+      });
       // The j side of the batch (the wall's) is computed too and not read.
       if (model.rolling_friction > 0.0) add_rolling_torques_batch(model.rolling_friction, dt, b);
       for (std::size_t q = 0; q < n; ++q) {
