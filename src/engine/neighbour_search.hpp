@@ -1,7 +1,10 @@
 #pragma once
 // Candidate pairs for contacts: every pair (i < j) whose surfaces are closer than `skin`.
 // The linked-cell search is the engine's; the brute-force search is its test oracle.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -40,20 +43,54 @@ struct PeriodicXY {
 };
 
 // Linked cells over the particles' bounding box (in x and y the box, when periodic: positions must
-// be wrapped into it), of edge 2 r_max + skin, or half of it for a wide size distribution, where
-// each particle searches the cells within its own reach r_i + r_max + skin. The result is sorted
-// by (i, j), whatever the thread count. The search keeps its cells and per-thread lists from one
-// call to the next, and writes into the caller's vector: once they have reached their size, a
-// search allocates nothing.
+// be wrapped into it). For a wide size distribution, one grid per size level: the particles whose
+// radii lie within a factor kLevelRatio of each other share a grid whose cells are as large as
+// the shortest reach into it, r_min + r_max(level) + skin. Each particle searches its own level's
+// grid, and for the pairs of two levels the particles of the level with fewer search the other's
+// grid, the cells within their reach into it, r_i + r_max(level) + skin. Equal spheres have one
+// level of cells 2 r + skin, each particle searching the 27 around its own. The result is sorted by
+// (i, j), whatever the thread count or the levels. The search keeps its cells and per-thread lists
+// from one call to the next, and writes into the caller's vector: once they have reached their
+// size, a search allocates nothing.
 class CellSearch {
 public:
+  // Radii within this factor share a level. A small sphere among large ones then meets, in its
+  // own level's fine cells, only the small spheres it can reach, and the few large ones in their
+  // coarse cells (seed 002's PSD 10, 81 % of its spheres in the smallest class: see
+  // docs/performance.md).
+  static constexpr double kLevelRatio = 2.0;
+  static constexpr std::size_t kMaxLevels = 8; // the last takes every larger radius
+
   void find(const std::vector<Vec3>& x, const std::vector<double>& r, double skin,
             const PeriodicXY& periodic, std::vector<PairIndex>& out);
 
 private:
-  std::vector<std::int32_t> cx_, cy_, cz_; // each particle's cell
-  std::vector<std::uint32_t> cell_start_, members_, fill_;
-  std::vector<std::vector<PairIndex>> local_; // per thread
+  struct Grid {
+    double r_max = 0.0;                                // the level's largest radius [m]
+    double cell = 0.0, ex = 0.0, ey = 0.0;             // edges along z, x and y [m]
+    double per_ex = 0.0, per_ey = 0.0, per_cell = 0.0; // their inverses
+    long nx = 0, ny = 0, nz = 0;                       // cells per axis
+    std::vector<std::uint32_t> cell_start, fill;       // by flat cell (z, y, x)
+    std::vector<std::uint32_t> members;                // the level's particles, by cell
+    struct Sphere {
+      Vec3 x;
+      double r;
+    };
+    std::vector<Sphere> sphere; // the members' positions and radii, in the same order
+
+    // The cell holding point p (clamped into the grid; lo is the grid's corner).
+    std::array<long, 3> cell_of(const Vec3& p, const Vec3& lo) const noexcept {
+      return {std::clamp(static_cast<long>((p.x - lo.x) * per_ex), 0L, nx - 1),
+              std::clamp(static_cast<long>((p.y - lo.y) * per_ey), 0L, ny - 1),
+              std::min(nz - 1, static_cast<long>((p.z - lo.z) * per_cell))};
+    }
+  };
+  std::vector<Grid> grids_;                      // one per non-empty level
+  std::vector<std::uint8_t> level_;              // each particle's level
+  std::vector<std::uint32_t> own_cell_;          // each particle's flat cell in its level's grid
+  std::vector<std::vector<PairIndex>> local_;    // per thread: pairs (i, j > i) found by i
+  std::vector<std::vector<PairIndex>> deferred_; // per thread: pairs (j, i) found by i > j
+  std::vector<PairIndex> direct_, merged_deferred_;
 };
 
 // One search, with buffers of its own.

@@ -150,12 +150,12 @@ std::size_t World::wall_index(const std::string& name) const {
 
 bool World::needs_rebuild() const {
   if (rebuild_pending_) return true;
-  const double limit2 = 0.25 * settings_.skin * settings_.skin; // moved more than half the skin
+  const double limit2 = rebuild_distance2();
   const std::size_t n = particles.size();
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i)
-    if (norm2(particles.x[i] - x_at_build_[i]) > limit2) moved = 1;
+  for (std::size_t i = 0; i < n; ++i) // (no branch)
+    moved |= static_cast<int>(norm2(particles.x[i] - x_at_build_[i]) > limit2);
   return moved != 0;
 }
 
@@ -485,7 +485,9 @@ void World::gather_forces() {
 }
 
 void World::compute_forces() {
-  if (needs_rebuild()) {
+  const bool rebuild = drift_checked_ ? rebuild_pending_ || drifted_ : needs_rebuild();
+  drift_checked_ = false;
+  if (rebuild) {
     const StageTimer timer(time_stages_, stage_seconds_.neighbours);
     rebuild_neighbours();
   }
@@ -510,11 +512,27 @@ void World::step() {
   const std::size_t n = p.size();
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
+  // The drift measures each displacement since the last build as it moves the particle (one pass
+  // over the positions, not two), where no particle moves after it: needs_rebuild()'s test.
+  const bool check_drift =
+      x_at_build_.size() == n && attached_slots_.empty() && bodies_.size() == 0;
+  const double limit2 = rebuild_distance2();
+  int moved = 0;
+  if (check_drift) {
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      p.v[i] += (half / p.mass[i]) * p.force[i];
+      p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+      p.x[i] += dt * p.v[i];
+      moved |= static_cast<int>(norm2(p.x[i] - x_at_build_[i]) > limit2);
+    }
+  } else {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += (half / p.mass[i]) * p.force[i];
-    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
-    p.x[i] += dt * p.v[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      p.v[i] += (half / p.mass[i]) * p.force[i];
+      p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+      p.x[i] += dt * p.v[i];
+    }
   }
   // Attached particles move with their wall instead (this step's velocity of the wall).
   for (const std::size_t i : attached_slots_) {
@@ -535,6 +553,8 @@ void World::step() {
   ++steps_;
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
   for (auto& w : walls) w.move_to(time_);
+  drift_checked_ = check_drift;
+  drifted_ = moved != 0;
   compute_forces();
   double vmax2 = 0.0;
   const double cap = settings_.velocity_cap;

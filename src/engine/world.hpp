@@ -135,6 +135,8 @@ private:
   // removed.
   void apply_order(const std::vector<std::uint32_t>& order);
   bool needs_rebuild() const;
+  // A particle that moved more than half the skin since the last build may meet a pair not listed.
+  double rebuild_distance2() const noexcept { return 0.25 * settings_.skin * settings_.skin; }
   void compute_pair_forces();
   // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
   // whose particle pairs all have one law.
@@ -192,6 +194,10 @@ private:
   void reindex_bodies();
   bool forces_valid_ = false;
   bool rebuild_pending_ = true;
+  // Set by step() for the compute_forces() it calls, where its drift already measured each
+  // particle's displacement since the last build (no attached particles or clumps, which move
+  // after the drift): `drifted_` is whether one moved more than half the skin.
+  bool drift_checked_ = false, drifted_ = false;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   std::int64_t rebuilds_ = 0;

@@ -1,6 +1,8 @@
 // The linked-cell search finds exactly the pairs of the brute-force oracle.
 #include <array>
+#include <cmath>
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <tuple>
 
 #include "core/rng.hpp"
@@ -27,7 +29,75 @@ Cloud random_cloud(std::size_t n, double size_ratio, std::uint64_t seed, double 
   return c;
 }
 
+// Seed 002's PSD 10 by number (a tenth of the mass in each of its ten classes, so 81 % of the
+// spheres in the smallest), at about its die's number density: the larger levels hold fewer
+// spheres than the smallest, and search it.
+Cloud psd10_cloud(std::size_t n, std::uint64_t seed, double box) {
+  const std::array<double, 10> d{303, 681, 840, 969, 1086, 1206, 1338, 1494, 1713, 2049}; // um
+  std::array<double, 10> weight{};
+  double total = 0.0;
+  for (std::size_t k = 0; k < d.size(); ++k) total += weight[k] = 1.0 / (d[k] * d[k] * d[k]);
+  Rng rng(seed);
+  Cloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    double u = rng.uniform() * total;
+    std::size_t k = 0;
+    while (k + 1 < d.size() && u > weight[k]) u -= weight[k++];
+    c.x.push_back({rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)});
+    c.r.push_back(0.5e-6 * d[k]);
+  }
+  return c;
+}
+
+// The search on `threads` threads (the pairs of two levels found by one of them are merged in).
+std::vector<engine::PairIndex> cells_on(int threads, const Cloud& c, double skin,
+                                        const engine::PeriodicXY& periodic = {}) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  auto pairs = engine::find_pairs_cells(c.x, c.r, skin, periodic);
+  omp_set_num_threads(before);
+  return pairs;
+}
+
 } // namespace
+
+TEST(NeighbourSearch, SizeLevelsEqualBruteForceWhereTheSmallSpheresAreMany) {
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const Cloud c = psd10_cloud(2500, seed, 8e-3);
+    const double skin = 3e-5;
+    const auto brute = engine::find_pairs_brute_force(c.x, c.r, skin);
+    ASSERT_GT(brute.size(), 1000u);
+    EXPECT_EQ(cells_on(1, c, skin), brute) << "seed " << seed;
+    EXPECT_EQ(cells_on(2, c, skin), brute) << "seed " << seed << ", 2 threads";
+    EXPECT_EQ(cells_on(3, c, skin), brute) << "seed " << seed << ", 3 threads";
+  }
+}
+
+TEST(NeighbourSearch, SizeLevelsEqualBruteForceAcrossPeriodicSides) {
+  const double width = 6e-3;
+  const engine::PeriodicXY periodic{0.0, 0.0, width, width};
+  Cloud c = psd10_cloud(2000, 7, width);
+  const double skin = 3e-5;
+  const auto brute = engine::find_pairs_brute_force(c.x, c.r, skin, periodic);
+  EXPECT_GT(brute.size(), engine::find_pairs_brute_force(c.x, c.r, skin).size());
+  EXPECT_EQ(cells_on(1, c, skin, periodic), brute);
+  EXPECT_EQ(cells_on(2, c, skin, periodic), brute);
+}
+
+TEST(NeighbourSearch, SizeRatioBeyondTheLastLevel) {
+  // Radii over a factor 1,000 (the eight levels of a factor 2 end at 128): the last level takes
+  // every larger sphere; uniform in log r, so that every level holds some.
+  Rng rng(21);
+  Cloud c;
+  for (std::size_t i = 0; i < 1500; ++i) {
+    c.x.push_back({rng.uniform(0, 0.05), rng.uniform(0, 0.05), rng.uniform(0, 0.05)});
+    c.r.push_back(1e-5 * std::pow(1000.0, rng.uniform()));
+  }
+  const auto brute = engine::find_pairs_brute_force(c.x, c.r, 1e-6);
+  ASSERT_GT(brute.size(), 500u);
+  EXPECT_EQ(cells_on(1, c, 1e-6), brute);
+  EXPECT_EQ(cells_on(2, c, 1e-6), brute);
+}
 
 TEST(NeighbourSearch, CellsEqualBruteForceOnPolydisperseSets) {
   for (const double ratio : {1.0, 3.0, 7.0}) {
