@@ -9,12 +9,14 @@
 namespace tamp::engine {
 
 struct ParticleStore {
-  std::vector<Vec3> x;         // position [m]
-  std::vector<Vec3> v;         // velocity [m/s]
-  std::vector<Vec3> omega;     // angular velocity [rad/s]
-  std::vector<Vec3> force;     // total force of the current step [N]
-  std::vector<Vec3> torque;    // total torque of the current step [N m]
-  std::vector<double> radius;  // [m]
+  std::vector<Vec3> x;        // position [m]
+  std::vector<Vec3> v;        // velocity [m/s]
+  std::vector<Vec3> omega;    // angular velocity [rad/s]
+  std::vector<Vec3> force;    // total force of the current step [N]
+  std::vector<Vec3> torque;   // total torque of the current step [N m]
+  std::vector<double> radius; // [m]
+  // (the World caches dt/2 / m and dt/2 / I for its kicks: it recomputes them when particles are
+  // added, removed or re-ordered, not when these arrays are written between steps)
   std::vector<double> mass;    // [kg]
   std::vector<double> inertia; // I = 2/5 m R^2 [kg m^2]
   std::vector<std::uint16_t> material;

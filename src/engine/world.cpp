@@ -40,6 +40,7 @@ void World::add_wall(Wall w) {
 void World::add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                          std::uint16_t material) {
   particles.add(id, x, radius, density * settings_.mass_scale, material);
+  kicks_valid_ = false;
   wall_reach_valid_ = false; // the walls' entries are listed again
   rebuild_pending_ = true;
   forces_valid_ = false;
@@ -47,6 +48,7 @@ void World::add_particle(std::int64_t id, const Vec3& x, double radius, double d
 
 void World::add_clump(std::int64_t id, const Vec3& x, const Quaternion& q,
                       const powder::ClumpSpec& clump, double density, std::uint16_t material) {
+  kicks_valid_ = false;
   const double rho = density * settings_.mass_scale;
   const double mass = rho * clump.volume;
   const Vec3 inertia = rho * clump.inertia_per_density;
@@ -217,6 +219,7 @@ void World::reorder_particles() {
 }
 
 void World::apply_order(const std::vector<std::uint32_t>& order) {
+  kicks_valid_ = false;
   const std::size_t n = particles.size(), kept = order.size();
   std::vector<std::uint32_t> new_of(n, ContactStore::kRemoved);
   for (std::uint32_t k = 0; k < kept; ++k) new_of[order[k]] = k;
@@ -506,12 +509,27 @@ void World::compute_forces() {
   forces_valid_ = true;
 }
 
+void World::refresh_kicks() {
+  const std::size_t n = particles.size();
+  if (kicks_valid_ && kick_dt_ == settings_.dt && kick_v_.size() == n) return;
+  const double half = 0.5 * settings_.dt;
+  kick_v_.resize(n);
+  kick_omega_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    kick_v_[i] = half / particles.mass[i];
+    kick_omega_[i] = half / particles.inertia[i];
+  }
+  kick_dt_ = settings_.dt;
+  kicks_valid_ = true;
+}
+
 void World::step() {
   if (!forces_valid_) compute_forces();
   auto& p = particles;
   const std::size_t n = p.size();
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
+  refresh_kicks();
   // The drift measures each displacement since the last build as it moves the particle (one pass
   // over the positions, not two), where no particle moves after it: needs_rebuild()'s test.
   const bool check_drift =
@@ -521,16 +539,16 @@ void World::step() {
   if (check_drift) {
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
-      p.v[i] += (half / p.mass[i]) * p.force[i];
-      p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+      p.v[i] += kick_v_[i] * p.force[i];
+      p.omega[i] += kick_omega_[i] * p.torque[i];
       p.x[i] += dt * p.v[i];
       moved |= static_cast<int>(norm2(p.x[i] - x_at_build_[i]) > limit2);
     }
   } else {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
-      p.v[i] += (half / p.mass[i]) * p.force[i];
-      p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+      p.v[i] += kick_v_[i] * p.force[i];
+      p.omega[i] += kick_omega_[i] * p.torque[i];
       p.x[i] += dt * p.v[i];
     }
   }
@@ -559,10 +577,11 @@ void World::step() {
   double vmax2 = 0.0;
   const double cap = settings_.velocity_cap;
   std::size_t capped = 0;
+  refresh_kicks(); // a rebuild in compute_forces() may have re-ordered the particles
 #pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += (half / p.mass[i]) * p.force[i];
-    p.omega[i] += (half / p.inertia[i]) * p.torque[i];
+    p.v[i] += kick_v_[i] * p.force[i];
+    p.omega[i] += kick_omega_[i] * p.torque[i];
     // NaN compares false: !(a <= b) catches it as a runaway.
     const double v2 = norm2(p.v[i]);
     vmax2 = !(v2 <= vmax2) ? v2 : vmax2;

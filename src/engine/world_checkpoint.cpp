@@ -149,6 +149,7 @@ void World::load(BinaryReader& in) {
   find_uniform_pair_model();
   shared_threads_ = 0;
   wall_reach_valid_ = false;
+  kicks_valid_ = false;
 }
 
 } // namespace tamp::engine
