@@ -122,7 +122,6 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
     g.per_cell = 1.0 / g.cell;
     g.cell_start.assign(static_cast<std::size_t>(g.nx * g.ny * g.nz) + 1, 0);
     g.members.resize(level_count[k]);
-    g.sphere.resize(level_count[k]);
   }
   own_cell_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -138,9 +137,7 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
   }
   for (std::size_t i = 0; i < n; ++i) {
     Grid& g = grids_[grid_of[level_[i]]];
-    const std::uint32_t slot = g.fill[own_cell_[i]]++;
-    g.members[slot] = static_cast<std::uint32_t>(i);
-    g.sphere[slot] = {x[i], r[i]};
+    g.members[g.fill[own_cell_[i]]++] = static_cast<std::uint32_t>(i);
   }
   // The neighbouring cell index along an axis of `count` cells, or -1 off a closed axis; with
   // fewer than three cells a periodic axis meets the same cell twice (the pairs are deduplicated).
@@ -202,20 +199,17 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
                                          : 0.0;
           return gap > 0.0 ? gap * gap : 0.0;
         };
-        // (the members' positions and radii are read in cell order, not through their indices:
-        // the same numbers, so the same pairs as the brute-force search's)
         const auto check = [&](std::uint32_t first, std::uint32_t last) {
           if (level == own) {
             for (std::uint32_t k = first; k < last; ++k) {
               const std::uint32_t j = g.members[k];
-              if (j > i && near(x[i], g.sphere[k].x, r[i] + g.sphere[k].r + skin, periodic))
-                js.push_back(j);
+              if (j > i && near(x[i], x[j], r[i] + r[j] + skin, periodic)) js.push_back(j);
             }
             return;
           }
           for (std::uint32_t k = first; k < last; ++k) {
-            if (!near(x[i], g.sphere[k].x, r[i] + g.sphere[k].r + skin, periodic)) continue;
             const std::uint32_t j = g.members[k];
+            if (!near(x[i], x[j], r[i] + r[j] + skin, periodic)) continue;
             if (j > i)
               js.push_back(j);
             else

@@ -72,11 +72,6 @@ private:
     long nx = 0, ny = 0, nz = 0;                       // cells per axis
     std::vector<std::uint32_t> cell_start, fill;       // by flat cell (z, y, x)
     std::vector<std::uint32_t> members;                // the level's particles, by cell
-    struct Sphere {
-      Vec3 x;
-      double r;
-    };
-    std::vector<Sphere> sphere; // the members' positions and radii, in the same order
 
     // The cell holding point p (clamped into the grid; lo is the grid's corner).
     std::array<long, 3> cell_of(const Vec3& p, const Vec3& lo) const noexcept {
