@@ -1,5 +1,7 @@
 // Throughput of the contact-law kernels and of the neighbour search (Google Benchmark).
 // Run: build/release/bench/tamp_microbench
+#include <algorithm>
+#include <array>
 #include <benchmark/benchmark.h>
 
 #include "cli/peer_benchmark.hpp"
@@ -182,5 +184,49 @@ static void BM_NeighbourCells(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
 }
 BENCHMARK(BM_NeighbourCells)->Arg(10000)->Arg(50000);
+
+// Seed 002's PSD 10 (a tenth of the mass in each of ten classes, 303-2049 um: 81 % of the spheres
+// in the smallest), at its die's number density in a cylinder of 10 mm and in tamp's order (cells
+// of the largest diameter, z then y then x): the search with one grid per size level
+// (docs/performance.md).
+static void BM_NeighbourCellsPsd10(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const std::array<double, 10> d{303, 681, 840, 969, 1086, 1206, 1338, 1494, 1713, 2049}; // um
+  std::array<double, 10> weight{};
+  double total = 0.0;
+  for (std::size_t k = 0; k < d.size(); ++k) total += weight[k] = 1.0 / (d[k] * d[k] * d[k]);
+  Rng rng(3);
+  const double height = 8e-3 * static_cast<double>(n) / 3255.0;
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  while (x.size() < n) {
+    const double a = rng.uniform(-5e-3, 5e-3), b = rng.uniform(-5e-3, 5e-3);
+    if (a * a + b * b > 25e-6) continue;
+    double u = rng.uniform() * total;
+    std::size_t k = 0;
+    while (k + 1 < d.size() && u > weight[k]) u -= weight[k++];
+    x.push_back({a, b, rng.uniform(0.0, height)});
+    r.push_back(0.5e-6 * d[k]);
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  const auto cell = [](double v) { return static_cast<long>((v + 6e-3) / 2.05e-3); };
+  const auto key = [&](std::size_t k) {
+    return (cell(x[k].z) * 64 + cell(x[k].y)) * 64 + cell(x[k].x);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  std::vector<Vec3> xs;
+  std::vector<double> rs;
+  for (const std::size_t k : order) xs.push_back(x[k]), rs.push_back(r[k]);
+  engine::CellSearch search;
+  std::vector<engine::PairIndex> pairs;
+  for (auto _ : state) {
+    search.find(xs, rs, 3.03e-5, {}, pairs); // the default skin, 0.2 r_min
+    benchmark::DoNotOptimize(pairs.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+}
+BENCHMARK(BM_NeighbourCellsPsd10)->Arg(3255);
 
 BENCHMARK_MAIN();
