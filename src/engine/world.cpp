@@ -511,7 +511,7 @@ void World::compute_forces() {
 
 void World::refresh_kicks() {
   const std::size_t n = particles.size();
-  if (kicks_valid_ && kick_dt_ == settings_.dt && kick_v_.size() == n) return;
+  if (kicks_valid_ && kick_v_.size() == n) return;
   const double half = 0.5 * settings_.dt;
   kick_v_.resize(n);
   kick_omega_.resize(n);
@@ -519,7 +519,6 @@ void World::refresh_kicks() {
     kick_v_[i] = half / particles.mass[i];
     kick_omega_[i] = half / particles.inertia[i];
   }
-  kick_dt_ = settings_.dt;
   kicks_valid_ = true;
 }
 
@@ -536,21 +535,12 @@ void World::step() {
       x_at_build_.size() == n && attached_slots_.empty() && bodies_.size() == 0;
   const double limit2 = rebuild_distance2();
   int moved = 0;
-  if (check_drift) {
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-      p.v[i] += kick_v_[i] * p.force[i];
-      p.omega[i] += kick_omega_[i] * p.torque[i];
-      p.x[i] += dt * p.v[i];
-      moved |= static_cast<int>(norm2(p.x[i] - x_at_build_[i]) > limit2);
-    }
-  } else {
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-      p.v[i] += kick_v_[i] * p.force[i];
-      p.omega[i] += kick_omega_[i] * p.torque[i];
-      p.x[i] += dt * p.v[i];
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += kick_v_[i] * p.force[i];
+    p.omega[i] += kick_omega_[i] * p.torque[i];
+    p.x[i] += dt * p.v[i];
+    if (check_drift) moved |= static_cast<int>(norm2(p.x[i] - x_at_build_[i]) > limit2);
   }
   // Attached particles move with their wall instead (this step's velocity of the wall).
   for (const std::size_t i : attached_slots_) {

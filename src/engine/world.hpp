@@ -200,9 +200,8 @@ private:
   bool drift_checked_ = false, drifted_ = false;
   // Each particle's dt/2 / m and dt/2 / I for the kicks, computed once instead of at every half
   // kick (four divisions per particle were half the integration's time), and again when particles
-  // are added, removed or re-ordered, a checkpoint is read, or dt changes.
+  // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).
   std::vector<double> kick_v_, kick_omega_;
-  double kick_dt_ = 0.0;
   bool kicks_valid_ = false;
   void refresh_kicks();
   double time_ = 0.0;
