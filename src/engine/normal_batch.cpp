@@ -16,6 +16,7 @@ namespace {
 
 using contact::DampingStiffness;
 using contact::Eepa;
+using contact::HertzMindlin;
 using contact::Luding;
 using contact::Tabulated;
 
@@ -207,7 +208,43 @@ template <DampingStiffness Damping>
   }
 }
 
+// contact/hertz_mindlin.hpp's evaluate() up to its spring, line by line (the products in the
+// law's order: (4/3 E*) a delta, (2 sqrt(5/6)) beta sqrt(S m*)); std::max(f, 0) as its select.
+template <bool Clip>
+[[gnu::always_inline]] inline void hertz_mindlin_pass(const HertzMindlin::Params& p, PairBatch& b,
+                                                      double* stiffness) noexcept {
+  const double e_eff = p.e_eff, g_eff = p.g_eff, beta = p.beta, friction = p.friction;
+  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const double overlap = b.overlap[q], m_eff = b.m_eff[q];
+    const double a = std::sqrt(b.r_eff[q] * overlap); // contact radius
+    const double sn = 2.0 * e_eff * a;
+    const double st = 8.0 * g_eff * a;
+    const double elastic = (4.0 / 3.0) * e_eff * a * overlap;
+    const double cn = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(sn * m_eff);
+    double fn = elastic + cn * b.overlap_rate[q];
+    if constexpr (Clip) fn = fn < 0.0 ? 0.0 : fn;
+    b.fn[q] = fn;
+    b.kt[q] = st;
+    b.ct[q] = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(st * m_eff);
+    b.limit[q] = friction * (fn < 0.0 ? 0.0 : fn);
+    stiffness[q] = sn;
+  }
+}
+
 } // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void evaluate_hertz_mindlin_normal_batch(const HertzMindlin::Params& params, PairBatch& batch,
+                                         double* stiffness) noexcept {
+  if (params.clip_tensile)
+    hertz_mindlin_pass<true>(params, batch, stiffness);
+  else
+    hertz_mindlin_pass<false>(params, batch, stiffness);
+}
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 [[gnu::target_clones("avx512f", "avx2", "default")]]

@@ -1,5 +1,5 @@
 #pragma once
-// The normal parts of the laws other than Hertz-Mindlin for a whole batch at once: what a law's
+// The normal parts of the laws for a whole batch at once: what a law's
 // evaluate() computes before its tangential spring (the normal force, and the spring's stiffness,
 // damping and Coulomb limit), for contacts 0 .. batch.size-1 after compute_batch_kinematics().
 // The contact-by-contact call of the law (world_batched_pairs.cpp) cannot be vectorised: the law
@@ -9,11 +9,19 @@
 // fused multiply-adds, so the bits are the law's own (tests/unit/normal_batch_test.cpp, and the
 // die's fast-path tests).
 #include "contact/eepa.hpp"
+#include "contact/hertz_mindlin.hpp"
 #include "contact/luding.hpp"
 #include "contact/tabulated.hpp"
 #include "engine/pair_batch.hpp"
 
 namespace tamp::engine {
+
+// Hertz-Mindlin (contact/hertz_mindlin.hpp) from the batch's kinematics (overlap, overlap rate,
+// R*, m*), for the walls (the particle pairs have the whole law in one kernel,
+// evaluate_hertz_mindlin_batch): fn, kt, ct and limit are set for finish_tangential_batch, and
+// stiffness[q] = dF_n/d(delta) (kCapacity values).
+void evaluate_hertz_mindlin_normal_batch(const contact::HertzMindlin::Params& params,
+                                         PairBatch& batch, double* stiffness) noexcept;
 
 // Luding's hysteretic law (contact/luding.hpp): batch.history holds each contact's largest overlap
 // delta_max on the way in and the new one on the way out; fn, kt, ct and limit are set for

@@ -13,6 +13,7 @@
 
 #include "engine/contact_geometry.hpp"
 #include "engine/law_in_batch.hpp"
+#include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
 #include "engine/world.hpp"
 
@@ -29,13 +30,23 @@ void evaluate_wall_law(const contact::ContactModel& model, PairBatch& b, const s
   static_assert(defers_spring<Params, State>, "the law's evaluate() must take a spring policy");
   static_assert(offsetof(State, xi) == 0, "the batch writes the spring at the slot's start");
   const Params& params = *std::get_if<I>(&model.law);
-  for (std::size_t q = 0; q < b.size; ++q) {
-    const contact::Kinematics kin = kinematics_of(b, q, dt);
-    State& s = *std::launder(reinterpret_cast<State*>(wc.state[entry[q]]));
-    const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q});
-    contact::copy_state(next, s);
-    b.fn[q] = f.normal;
-    stiffness[q] = f.stiffness;
+  if constexpr (std::is_same_v<Params, contact::HertzMindlin::Params>) {
+    // Its normal part in one vectorised pass (its State is the spring alone): a die wall's
+    // contacts cost 1.6 times a particle pair's, contact by contact.
+    for (std::size_t q = 0; q < b.size; ++q) {
+      const double* xi = wc.state[entry[q]];
+      b.xix[q] = xi[0], b.xiy[q] = xi[1], b.xiz[q] = xi[2];
+    }
+    evaluate_hertz_mindlin_normal_batch(params, b, stiffness);
+  } else {
+    for (std::size_t q = 0; q < b.size; ++q) {
+      const contact::Kinematics kin = kinematics_of(b, q, dt);
+      State& s = *std::launder(reinterpret_cast<State*>(wc.state[entry[q]]));
+      const auto [f, next] = contact::evaluate(params, s, kin, SpringLater{&b, q});
+      contact::copy_state(next, s);
+      b.fn[q] = f.normal;
+      stiffness[q] = f.stiffness;
+    }
   }
   finish_tangential_batch(dt, params.coulomb_limit,
                           std::is_same_v<Params, contact::Storakers::Params>, b);
