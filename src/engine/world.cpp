@@ -249,7 +249,16 @@ void World::find_attached() {
 }
 
 void World::attach(const std::vector<std::size_t>& slots, std::size_t w) {
-  for (const std::size_t i : slots) particles.attached[i] = static_cast<std::int32_t>(w);
+  // A particle glued to a wall moves with it and no longer meets it (its contact with the face
+  // would be frozen at the overlap of the moment it was glued); the wall goes on meeting every
+  // other particle, so none passes through it (update_wall_entries leaves the glued out).
+  WallContacts& wc = wall_contacts_[w];
+  for (const std::size_t i : slots) {
+    particles.attached[i] = static_cast<std::int32_t>(w);
+    const std::uint32_t e = wc.entry_of(static_cast<std::uint32_t>(i));
+    if (e != WallContacts::kNone && wc.touching[e]) wc.open(e);
+  }
+  wall_reach_valid_ = false;
   find_attached();
 }
 
@@ -430,17 +439,21 @@ void World::compute_wall_forces() {
 void World::update_wall_entries() {
   const std::size_t n = particles.size();
   // The reference path lists every particle at every wall (what the entries must reproduce).
+  // Particles attached to a wall never meet it (World::attach).
+  const auto meets = [&](std::size_t i, std::size_t w) {
+    return particles.attached[i] != static_cast<std::int32_t>(w);
+  };
   if (reference_only_) {
     std::vector<std::uint32_t> every;
-    for (auto& wc : wall_contacts_) {
-      if (wc.all && wc.size() == n) continue;
-      if (every.size() != n) {
-        every.resize(n);
-        std::iota(every.begin(), every.end(), 0u);
-      }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallContacts& wc = wall_contacts_[w];
+      if (wc.all && wall_reach_valid_) continue;
+      every.clear();
+      for (std::size_t i = 0; i < n; ++i)
+        if (meets(i, w)) every.push_back(static_cast<std::uint32_t>(i));
       wc.rebuild(every, true);
     }
-    wall_reach_valid_ = false;
+    wall_reach_valid_ = true; // until particles are added, removed, re-ordered or attached
     return;
   }
   const double skin = settings_.skin;
@@ -467,7 +480,7 @@ void World::update_wall_entries() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     within.clear();
     for (std::size_t i = 0; i < n; ++i)
-      if (within_reach(walls[w], x[i], particles.radius[i], skin))
+      if (within_reach(walls[w], x[i], particles.radius[i], skin) && meets(i, w))
         within.push_back(static_cast<std::uint32_t>(i));
     wall_contacts_[w].rebuild(within, false);
   }

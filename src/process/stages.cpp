@@ -912,12 +912,13 @@ private:
 // tensile: the axial tensile test of the compact in the die (seed 001). The particles touching
 // a punch at the start, or within glue_depth of its face (a glue layer that also wets the face's
 // particles the sprung-back compact no longer presses), are glued to it (they move with it,
-// without spin) and both punches stop touching anything else; the upper punch then rises at a
-// constant speed. The pull is the force of the bed on the upper glued layer, -F_z (the compact,
-// still compressed at the start, first unloads, then pulls). Failure (FailureDetector): the pull,
-// smoothed over an opening of 0.02 % of the height H, has fallen to end_fraction of its peak,
-// looked for once the punch has opened 1 % of H past the first pull. Tensile strength
-// F_peak / (pi R^2).
+// without spin, and no longer meet its face, engine::World::attach); the faces still hold back
+// every other particle (a particle between the glued ones fell through a face taken away in two
+// fills of eight); the upper punch then rises at a constant speed. The pull is the force of the bed
+// on the upper glued layer, -F_z (the compact, still compressed at the start, first unloads, then
+// pulls). Failure (FailureDetector): the pull, smoothed over an opening of 0.02 % of the height H,
+// has fallen to end_fraction of its peak, looked for once the punch has opened 1 % of H past the
+// first pull. Tensile strength F_peak / (pi R^2).
 class Tensile final : public StrengthTest {
 public:
   explicit Tensile(const io::TensileStage& s)
@@ -939,7 +940,6 @@ public:
                                    "within glue_depth = {:g} m of it): nothing to glue to it",
                                    c.world.walls[w].name, c.world.time(), spec_.glue_depth));
       c.world.attach(glued, w);
-      c.world.walls[w].active = false;
       glued_[w == c.die.upper ? 0 : 1] = glued.size();
     }
     hold_wall_here(lower(c), c.world.time());
