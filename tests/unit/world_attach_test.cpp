@@ -2,9 +2,8 @@
 // and no longer meet it, while the wall goes on holding back every other particle.
 #include <gtest/gtest.h>
 
-#include "contact/contact_model.hpp"
-#include "contact/effective.hpp"
 #include "engine/world.hpp"
+#include "support/hertz_mindlin_world.hpp"
 
 namespace tamp_tests::unit_world_attach_test {
 
@@ -15,16 +14,11 @@ namespace {
 constexpr double kRadius = 5e-4;
 
 engine::World world_with_a_floor() {
-  contact::HertzMindlin::Params p;
-  p.e_eff = 5e7;
-  p.g_eff = 2e7;
-  p.beta = contact::damping_beta(0.5);
-  p.friction = 0.3;
   engine::EngineSettings s;
   s.dt = 2e-6;
   s.skin = 1e-4;
   s.gravity = {0.0, 0.0, -9.81};
-  engine::World w(s, 1, {contact::ContactModel{p, 0.0}}, {0});
+  engine::World w = test::hertz_mindlin_world(s, 0.3);
   engine::Wall floor; // z = 0, the particles above
   floor.name = "floor";
   floor.motion.base = floor.point;

@@ -3,9 +3,8 @@
 // with attached particles, which move after it, a pass of their own does.
 #include <gtest/gtest.h>
 
-#include "contact/contact_model.hpp"
-#include "contact/effective.hpp"
 #include "engine/world.hpp"
+#include "support/hertz_mindlin_world.hpp"
 
 namespace tamp_tests::unit_world_rebuild_test {
 
@@ -14,15 +13,10 @@ using namespace tamp;
 namespace {
 
 engine::World free_world() {
-  contact::HertzMindlin::Params p;
-  p.e_eff = 5e7;
-  p.g_eff = 2e7;
-  p.beta = contact::damping_beta(0.5);
-  p.friction = 0.5;
   engine::EngineSettings s;
   s.dt = 1e-5;
   s.skin = 1e-4;
-  return engine::World(s, 1, {contact::ContactModel{p, 0.0}}, {0});
+  return test::hertz_mindlin_world(s, 0.5);
 }
 
 // Two spheres far apart, one of them moving at a speed that covers half the skin in 3.5 steps:
