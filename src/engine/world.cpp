@@ -4,7 +4,6 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <numeric>
 
 #include "core/diagnostics.hpp"
 #include "engine/contact_geometry.hpp"

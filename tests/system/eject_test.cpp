@@ -22,6 +22,16 @@ using test::replaced;
 
 namespace {
 
+// small_compact.toml pulled straight from its press: its release replaced by a tensile test
+// with the given extra lines.
+std::string small_compact_pulled(const std::string& extra = "") {
+  std::string text = test::test_data("small_compact.toml");
+  const auto from = text.find("[[process]]\nstage = \"release\"");
+  text.replace(from, text.find("[output]") - from,
+               "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n" + extra + "\n");
+  return text;
+}
+
 // Runs the stages of a case in order, as the runner does.
 
 // Lower over upper punch force at the end of a press to 0.3 MPa, with die-wall friction mu, by
@@ -169,10 +179,7 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
     double strength, glued_upper, glued_lower;
   };
   auto tensile = [](const std::string& law, const std::string& glue = "") -> Pull {
-    std::string text = test::test_data("small_compact.toml");
-    const auto from = text.find("[[process]]\nstage = \"release\"");
-    text.replace(from, text.find("[output]") - from,
-                 "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n" + glue + "\n");
+    std::string text = small_compact_pulled(glue);
     if (law == "hertz_mindlin")
       text = replaced(text, "normal = \"jkr\"\njkr = { surface_energy = \"0.5 J/m2\" }",
                       "normal = \"hertz_mindlin\"");
@@ -213,11 +220,7 @@ TEST(TensileSlow, NoParticleLeavesThroughAGluedFace) {
   // The fill of seed 9: a particle between the glued ones on the lower punch fell through its
   // face when the punches were taken away for the test; the faces now hold back every particle
   // that is not glued to them.
-  std::string text = test::test_data("small_compact.toml");
-  text = replaced(text, "seed = 7", "seed = 9");
-  const auto from = text.find("[[process]]\nstage = \"release\"");
-  text.replace(from, text.find("[output]") - from,
-               "[[process]]\nstage = \"tensile\"\nvelocity = \"20 mm/s\"\n\n");
+  const std::string text = replaced(small_compact_pulled(), "seed = 7", "seed = 9");
   const io::Model model = io::parse_case(text, "tensile_seed9.toml", "");
   process::RunOptions options;
   options.out_dir = testing::TempDir() + "/tensile_seed9";
