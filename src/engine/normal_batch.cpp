@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/hertz_mindlin_lane.hpp"
+
 // Clang reports an `omp simd` loop it could not vectorise (the fuzz build's coverage
 // instrumentation prevents it); the loop is still correct, only scalar.
 #if defined(__clang__)
@@ -208,28 +210,21 @@ template <DampingStiffness Damping>
   }
 }
 
-// contact/hertz_mindlin.hpp's evaluate() up to its spring, line by line (the products in the
-// law's order: (4/3 E*) a delta, (2 sqrt(5/6)) beta sqrt(S m*)); std::max(f, 0) as its select.
+// contact/hertz_mindlin.hpp's evaluate() up to its spring (engine/hertz_mindlin_lane.hpp).
 template <bool Clip>
 [[gnu::always_inline]] inline void hertz_mindlin_pass(const HertzMindlin::Params& p, PairBatch& b,
                                                       double* stiffness) noexcept {
-  const double e_eff = p.e_eff, g_eff = p.g_eff, beta = p.beta, friction = p.friction;
-  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
+  const HertzMindlin::Params law_params = p; // (a local copy: no store to the batch aliases it)
+  const std::size_t count = b.lanes();       // (PairBatch::lanes(): the last vector whole)
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
-    const double overlap = b.overlap[q], m_eff = b.m_eff[q];
-    const double a = std::sqrt(b.r_eff[q] * overlap); // contact radius
-    const double sn = 2.0 * e_eff * a;
-    const double st = 8.0 * g_eff * a;
-    const double elastic = (4.0 / 3.0) * e_eff * a * overlap;
-    const double cn = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(sn * m_eff);
-    double fn = elastic + cn * b.overlap_rate[q];
-    if constexpr (Clip) fn = fn < 0.0 ? 0.0 : fn;
-    b.fn[q] = fn;
-    b.kt[q] = st;
-    b.ct[q] = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(st * m_eff);
-    b.limit[q] = friction * (fn < 0.0 ? 0.0 : fn);
-    stiffness[q] = sn;
+    const HertzMindlinNormal law = hertz_mindlin_normal_lane<Clip>(
+        law_params, b.overlap[q], b.r_eff[q], b.m_eff[q], b.overlap_rate[q]);
+    b.fn[q] = law.fn;
+    b.kt[q] = law.st;
+    b.ct[q] = law.ct;
+    b.limit[q] = law.f_limit;
+    stiffness[q] = law.sn;
   }
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/hertz_mindlin_lane.hpp"
+
 // Clang reports an `omp simd` loop it could not vectorise (the fuzz build's coverage
 // instrumentation prevents it); the loop is still correct, only scalar.
 #if defined(__clang__)
@@ -105,8 +107,8 @@ spring_lane(double sx, double sy, double sz, double nx, double ny, double nz, do
 template <CoulombLimit Mode, bool Clip>
 [[gnu::always_inline]] inline void batch_pass(const HertzMindlin::Params& p, double dt,
                                               PairBatch& b) noexcept {
-  const double e_eff = p.e_eff, g_eff = p.g_eff, beta = p.beta, friction = p.friction;
-  const std::size_t count = b.lanes(); // (PairBatch::lanes(): the last vector whole)
+  const HertzMindlin::Params law_params = p; // (a local copy: no store to the batch aliases it)
+  const std::size_t count = b.lanes();       // (PairBatch::lanes(): the last vector whole)
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     const Kinematics k = kinematics(b, q);
@@ -115,21 +117,15 @@ template <CoulombLimit Mode, bool Clip>
     const double vtx = k.vtx, vty = k.vty, vtz = k.vtz, r_eff = k.r_eff, m_eff = k.m_eff;
     b.overlap_ratio[q] = overlap / r_eff;
 
-    // The law (contact/hertz_mindlin.hpp).
-    const double a = std::sqrt(r_eff * overlap);
-    const double sn = 2.0 * e_eff * a;
-    const double st = 8.0 * g_eff * a;
-    const double elastic = (4.0 / 3.0) * e_eff * a * overlap;
-    const double cn = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(sn * m_eff);
-    double fn = elastic + cn * -vn;
-    if constexpr (Clip) fn = fn < 0.0 ? 0.0 : fn;
-    const double ct = 2.0 * contact::kSqrt5Over6 * beta * std::sqrt(st * m_eff);
-    const double f_limit = friction * (fn < 0.0 ? 0.0 : fn);
+    // The law (contact/hertz_mindlin.hpp; -v_n is the overlap's rate, exactly).
+    const HertzMindlinNormal law =
+        hertz_mindlin_normal_lane<Clip>(law_params, overlap, r_eff, m_eff, -vn);
+    const double fn = law.fn;
 
     // The tangential spring (contact/tangential/spring.hpp).
     double xx, xy, xz, tx, ty, tz;
-    spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, vtx, vty, vtz, dt, st, ct, f_limit,
-                      xx, xy, xz, tx, ty, tz);
+    spring_lane<Mode>(b.xix[q], b.xiy[q], b.xiz[q], nx, ny, nz, vtx, vty, vtz, dt, law.st, law.ct,
+                      law.f_limit, xx, xy, xz, tx, ty, tz);
     b.ox[q] = xx;
     b.oy[q] = xy;
     b.oz[q] = xz;
