@@ -123,7 +123,10 @@ def seed_000(st):
                          [f"{k}.area_factor={a}" for k in law])[0]
     high = pressures[-1]
     limits = {0.6: base[-1][0]}
-    for c in ([0.8] if st.reduced else [0.4, 0.8]):
+    # Reduced: 0.4 against 0.6. At 400 MPa and 150 spheres the 0.8 cap binds on few contacts: over
+    # fill seeds 42 and 1-5 it gave 0.727-0.752 against 0.6's 0.727-0.740 and reversed the order in
+    # one fill (seed 3), while 0.4 lay 0.013-0.031 below 0.6 in all six.
+    for c in ([0.4] if st.reduced else [0.4, 0.8]):
         limits[c] = point(f"limit{c}_p{high}", high, [f"{k}.consolidation_limit={c}" for k in law])[0]
 
     dens = [b[0] for b in base]
@@ -131,8 +134,10 @@ def seed_000(st):
              f"{dict(zip(pressures, [round(d, 4) for d in dens]))}")
     st.check("000: a larger area factor resists compaction (Fig. 8a)", areas[4] < areas[2],
              f"area factor 2: {areas[2]:.4f}, 4: {areas[4]:.4f} at {reference} MPa")
-    st.check("000: a larger consolidation limit compacts further (Fig. 8b)", limits[0.8] > limits[0.6],
-             f"limit 0.6: {limits[0.6]:.4f}, 0.8: {limits[0.8]:.4f} at {high} MPa")
+    by_limit = [limits[c] for c in sorted(limits)]
+    st.check("000: a larger consolidation limit compacts further (Fig. 8b)",
+             all(a < b for a, b in zip(by_limit, by_limit[1:])),
+             ", ".join(f"limit {c}: {limits[c]:.4f}" for c in sorted(limits)) + f" at {high} MPa")
     e_rel = [b[2] for b in base]
     st.check("000: the relative Young's modulus rises with the solid fraction (Fig. 7b)",
              e_rel[-1] > e_rel[0], f"{[round(e, 3) for e in e_rel]}")
