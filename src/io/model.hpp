@@ -168,8 +168,11 @@ struct UnconfinedStage {
 struct TensileStage {
   double velocity = 0.0;     // upper punch speed, away from the compact [m/s]
   double end_fraction = 0.5; // failure: the pull has fallen to this fraction of its peak [-]
-  double max_strain = 0.1;   // give up after the punches opened this fraction of the height [-]
-  double glue_depth = 0.0;   // glue the particles within this gap of a punch face too [m]
+  // Give up after the punches opened this fraction of the height [-]. A compact pulled straight
+  // from the press first springs back: 5.5-13 % of its height in seed 001's case, more than 0.1
+  // in two fills of eight of the system test's (which then reported no pull at all).
+  double max_strain = 0.3;
+  double glue_depth = 0.0; // glue the particles within this gap of a punch face too [m]
 };
 
 struct Stage {

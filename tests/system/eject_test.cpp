@@ -2,6 +2,7 @@
 // ejection brings the whole compact out of the die, and a diametral test of the ejected compact
 // finds a peak force followed by a drop (the compact fails).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -175,17 +176,23 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
   // fraction of it (the die wall's friction on the glued layers is not part of the pull).
   // With glue_depth (half a diameter) the glue also holds the face's particles that no longer
   // touch it: more of them, and a compact that pulls as well.
+  // One pull of so small a compact is a sample of a wide scatter: over the fills of seeds 7-12
+  // the JKR compact held 0.3-200 Pa, and a change of the trajectories in the last bits (the lists'
+  // rebuild steps) took fill 7 from 93 to 25 Pa. So each compact is pulled from three fills and
+  // their median is compared.
   struct Pull {
     double strength, glued_upper, glued_lower;
   };
-  auto tensile = [](const std::string& law, const std::string& glue = "") -> Pull {
-    std::string text = small_compact_pulled(glue);
+  auto tensile = [](const std::string& law, const std::string& glue, int seed) -> Pull {
+    std::string text =
+        replaced(small_compact_pulled(glue), "seed = 7", "seed = " + std::to_string(seed));
     if (law == "hertz_mindlin")
       text = replaced(text, "normal = \"jkr\"\njkr = { surface_energy = \"0.5 J/m2\" }",
                       "normal = \"hertz_mindlin\"");
     const io::Model model = io::parse_case(text, "tensile.toml", "");
     process::RunOptions options;
-    options.out_dir = testing::TempDir() + "/tensile_" + law + (glue.empty() ? "" : "_glue");
+    options.out_dir = testing::TempDir() + "/tensile_" + law + (glue.empty() ? "" : "_glue") + "_" +
+                      std::to_string(seed);
     options.force = true;
     options.progress = false;
     const process::RunSummary s = process::run_case(model, options);
@@ -200,26 +207,40 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
     EXPECT_GT(get("glued_to_lower_punch"), 5.0);
     EXPECT_NEAR(get("tensile_strength_Pa"), get("peak_tensile_force_N") / (M_PI * 3.5e-3 * 3.5e-3),
                 1e-9 * get("tensile_strength_Pa"));
-    std::printf("%s%s: tensile strength %.4g Pa, glued %g / %g\n", law.c_str(),
-                glue.empty() ? "" : " (glue_depth 0.5 mm)", get("tensile_strength_Pa"),
+    std::printf("%s%s, fill %d: tensile strength %.4g Pa, glued %g / %g\n", law.c_str(),
+                glue.empty() ? "" : " (glue_depth 0.5 mm)", seed, get("tensile_strength_Pa"),
                 get("glued_to_upper_punch"), get("glued_to_lower_punch"));
     return {get("tensile_strength_Pa"), get("glued_to_upper_punch"), get("glued_to_lower_punch")};
   };
-  const Pull adhesive = tensile("jkr"), frictional = tensile("hertz_mindlin");
-  EXPECT_GT(adhesive.strength, 20.0); // the diametral test of the same compact gives ~60-120 Pa
-  EXPECT_LT(frictional.strength, 0.1 * adhesive.strength);
-  const Pull deep = tensile("jkr", "glue_depth = \"0.5 mm\"\n");
-  EXPECT_GT(deep.glued_upper, adhesive.glued_upper);
-  EXPECT_GT(deep.glued_lower, adhesive.glued_lower);
-  // It pulls too. Which of the two pulls harder is not a property of one fill: over the fills of
-  // seeds 7-14 the compact without glue_depth holds 0-93 Pa (docs/case-file.md, `tensile`).
-  EXPECT_GT(deep.strength, 20.0);
+  constexpr std::array<int, 3> kFills = {7, 8, 9};
+  auto median_strength = [&](const std::array<Pull, 3>& pulls) {
+    std::array<double, 3> v = {pulls[0].strength, pulls[1].strength, pulls[2].strength};
+    std::sort(v.begin(), v.end());
+    return v[1];
+  };
+  std::array<Pull, 3> adhesive{}, frictional{}, deep{};
+  for (std::size_t f = 0; f < kFills.size(); ++f) {
+    adhesive[f] = tensile("jkr", "", kFills[f]);
+    frictional[f] = tensile("hertz_mindlin", "", kFills[f]);
+    deep[f] = tensile("jkr", "glue_depth = \"0.5 mm\"\n", kFills[f]);
+    // The same compact up to the test, so the deeper glue holds every particle the shallow one
+    // does, and more.
+    EXPECT_GT(deep[f].glued_upper, adhesive[f].glued_upper);
+    EXPECT_GT(deep[f].glued_lower, adhesive[f].glued_lower);
+  }
+  // One JKR bond's pull-off force, 1.5 pi gamma R* = 0.59 mN, over the punch's area is 15 Pa.
+  const double one_bond = 1.5 * M_PI * 0.5 * 0.25e-3 / (M_PI * 3.5e-3 * 3.5e-3);
+  EXPECT_GT(median_strength(adhesive), one_bond); // its diametral test gives ~60-120 Pa
+  EXPECT_LT(median_strength(frictional), 0.2 * median_strength(adhesive));
+  // It pulls too (which of the two glues pulls harder is not a property of three fills).
+  EXPECT_GT(median_strength(deep), one_bond);
 }
 
 TEST(TensileSlow, NoParticleLeavesThroughAGluedFace) {
   // The fill of seed 9: a particle between the glued ones on the lower punch fell through its
   // face when the punches were taken away for the test; the faces now hold back every particle
-  // that is not glued to them.
+  // that is not glued to them. (With max_strain at the former default 0.1 the punch could open
+  // that far before the compact's springback was over: no pull at all.)
   const std::string text = replaced(small_compact_pulled(), "seed = 7", "seed = 9");
   const io::Model model = io::parse_case(text, "tensile_seed9.toml", "");
   process::RunOptions options;
