@@ -16,6 +16,9 @@ namespace {
 constexpr std::int64_t kReorderEvery = 20;
 } // namespace
 
+// The two largest of the threads' two largest (the same two on any number of threads).
+#pragma omp declare reduction(largest_drifts:LargestDrifts : omp_out.merge(omp_in))
+
 World::World(EngineSettings settings, std::size_t n_materials,
              std::vector<contact::ContactModel> models, std::vector<int> model_of_pair)
     : settings_(settings), n_materials_(n_materials), models_(std::move(models)),
@@ -149,15 +152,12 @@ std::size_t World::wall_index(const std::string& name) const {
   throw RunError(fmt::format("internal: no wall named '{}'", name));
 }
 
-bool World::needs_rebuild() const {
-  if (rebuild_pending_) return true;
-  const double limit2 = rebuild_distance2();
+LargestDrifts World::drifts_since_build() const {
   const std::size_t n = particles.size();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) // (no branch)
-    moved |= static_cast<int>(norm2(particles.x[i] - x_at_build_[i]) > limit2);
-  return moved != 0;
+  LargestDrifts drifts;
+#pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) drifts.add(norm2(particles.x[i] - x_at_build_[i]));
+  return drifts;
 }
 
 void World::rebuild_neighbours() {
@@ -186,6 +186,7 @@ void World::rebuild_neighbours() {
   find_uniform_pair_model();
   shared_threads_ = 0;
   x_at_build_ = particles.x;
+  drifts_ = {};
   wall_reach_valid_ = false;
   rebuild_pending_ = false;
   ++rebuilds_;
@@ -460,19 +461,20 @@ void World::update_wall_entries() {
   for (std::size_t w = 0; current && w < walls.size(); ++w) {
     const Wall& now = walls[w];
     const Wall& then = wall_at_reach_[w];
-    // Anything but a translation of up to half the skin makes new lists.
+    // Anything but a translation that, with the largest particle's move, stays within the skin
+    // makes new lists.
     current = !wall_contacts_[w].all && now.shape == then.shape && now.active == then.active &&
               now.inward == then.inward && now.disc_radius == then.disc_radius &&
               now.radius == then.radius && now.top == then.top &&
-              norm2(now.point - then.point) <= 0.25 * skin * skin;
+              norm(now.point - then.point) + drifts_.largest() <= skin;
   }
   if (current) return;
-  // Lists from the positions of the last neighbour-list build: since then no particle has moved
-  // more than half the skin, and no wall more than half the skin since these lists: a reach of
-  // one skin misses no contact. A cohesive contact held apart (JKR, a Storakers bond) keeps its
-  // entry while it holds, listed or not (WallContacts::rebuild): cohesive laws need no more
-  // (every particle had an entry at every wall before: three times the wall work of a bonded die
-  // bed, for the same bits).
+  // Lists from the positions of the last neighbour-list build: while a wall's move since its list
+  // plus the largest particle's move since the build stay within the skin (the test above), a
+  // reach of one skin misses no contact. A cohesive contact held apart (JKR, a Storakers bond)
+  // keeps its entry while it holds, listed or not (WallContacts::rebuild): cohesive laws need no
+  // more (every particle had an entry at every wall before: three times the wall work of a bonded
+  // die bed, for the same bits).
   const auto& x = x_at_build_.size() == n ? x_at_build_ : particles.x;
   wall_at_reach_ = walls;
   std::vector<std::uint32_t> within;
@@ -500,8 +502,9 @@ void World::gather_forces() {
 }
 
 void World::compute_forces() {
-  const bool rebuild = drift_checked_ ? rebuild_pending_ || drifted_ : needs_rebuild();
+  if (!drift_checked_ && !rebuild_pending_) drifts_ = drifts_since_build();
   drift_checked_ = false;
+  const bool rebuild = rebuild_pending_ || drifts_.exceed(settings_.skin);
   if (rebuild) {
     const StageTimer timer(time_stages_, stage_seconds_.neighbours);
     rebuild_neighbours();
@@ -542,17 +545,16 @@ void World::step() {
   const double half = 0.5 * dt;
   refresh_kicks();
   // The drift measures each displacement since the last build as it moves the particle (one pass
-  // over the positions, not two), where no particle moves after it: needs_rebuild()'s test.
+  // over the positions, not two), where no particle moves after it: drifts_since_build().
   const bool check_drift =
       x_at_build_.size() == n && attached_slots_.empty() && bodies_.size() == 0;
-  const double limit2 = rebuild_distance2();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= kParallelMin)
+  LargestDrifts drifts;
+#pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += kick_v_[i] * p.force[i];
     p.omega[i] += kick_omega_[i] * p.torque[i];
     p.x[i] += dt * p.v[i];
-    if (check_drift) moved |= static_cast<int>(norm2(p.x[i] - x_at_build_[i]) > limit2);
+    if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
   }
   // Attached particles move with their wall instead (this step's velocity of the wall).
   for (const std::size_t i : attached_slots_) {
@@ -574,7 +576,7 @@ void World::step() {
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
   for (auto& w : walls) w.move_to(time_);
   drift_checked_ = check_drift;
-  drifted_ = moved != 0;
+  drifts_ = drifts;
   compute_forces();
   double vmax2 = 0.0;
   const double cap = settings_.velocity_cap;

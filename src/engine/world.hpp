@@ -8,6 +8,7 @@
 #include "contact/contact_model.hpp"
 #include "core/binary_stream.hpp"
 #include "engine/contact_store.hpp"
+#include "engine/largest_drifts.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/rigid_bodies.hpp"
@@ -134,9 +135,8 @@ private:
   // Re-numbers particles: slot k takes the particle of old slot order[k]; slots not listed are
   // removed.
   void apply_order(const std::vector<std::uint32_t>& order);
-  bool needs_rebuild() const;
-  // A particle that moved more than half the skin since the last build may meet a pair not listed.
-  double rebuild_distance2() const noexcept { return 0.25 * settings_.skin * settings_.skin; }
+  // The two largest displacements since the last build, over every particle.
+  LargestDrifts drifts_since_build() const;
   void compute_pair_forces();
   // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
   // whose particle pairs all have one law.
@@ -194,10 +194,12 @@ private:
   void reindex_bodies();
   bool forces_valid_ = false;
   bool rebuild_pending_ = true;
-  // Set by step() for the compute_forces() it calls, where its drift already measured each
-  // particle's displacement since the last build (no attached particles or clumps, which move
-  // after the drift): `drifted_` is whether one moved more than half the skin.
-  bool drift_checked_ = false, drifted_ = false;
+  // Since the last build (engine/largest_drifts.hpp): what the neighbour lists' and the walls'
+  // lists are tested against. step()'s drift measures it as it moves the particles, where none
+  // moves after it (no attached particles or clumps), and sets `drift_checked_` for the
+  // compute_forces() it calls; otherwise compute_forces() measures it.
+  LargestDrifts drifts_;
+  bool drift_checked_ = false;
   // Each particle's dt/2 / m and dt/2 / I for the kicks, computed once instead of at every half
   // kick (four divisions per particle were half the integration's time), and again when particles
   // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).
