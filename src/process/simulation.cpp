@@ -35,8 +35,8 @@ namespace {
 volatile std::sig_atomic_t g_stop_signal = 0;
 constexpr std::uint64_t kCheckpointMagic = 0x54504b4350414d54ULL; // "TAMPCKPT"
 // 4: wall axes, stage results; 5: test stages; 6: contacts by material pair; 7: contact
-// histories in slots of the laws' width
-constexpr std::uint32_t kCheckpointVersion = 7;
+// histories in slots of the laws' width; 8: the strength tests' detector arming on the force
+constexpr std::uint32_t kCheckpointVersion = 8;
 } // namespace
 
 void request_stop(int signal) noexcept {

@@ -739,9 +739,10 @@ protected:
     const char* travelled;
     const char* force;
   };
-  StrengthTest(double end_fraction, double max_strain, double smoothing, double arming, Words words)
+  StrengthTest(double end_fraction, double max_strain, double smoothing, double arming, Words words,
+               FailureDetector::Arming arming_mode = FailureDetector::Arming::first_contact)
       : end_fraction_(end_fraction), max_strain_(max_strain), smoothing_(smoothing),
-        arming_(arming), words_(words) {}
+        arming_(arming), arming_mode_(arming_mode), words_(words) {}
 
   // The specimen's size (its diameter or height), once known in begin().
   void start(double size) {
@@ -775,7 +776,7 @@ protected:
 
 private:
   FailureDetector make_detector() const {
-    return FailureDetector(smoothing_ * size_, arming_ * size_, end_fraction_);
+    return FailureDetector(smoothing_ * size_, arming_ * size_, end_fraction_, arming_mode_);
   }
   bool finish(StageContext& c, std::string why) {
     ended_by_ = std::move(why);
@@ -784,6 +785,7 @@ private:
   }
 
   double end_fraction_, max_strain_, smoothing_, arming_;
+  FailureDetector::Arming arming_mode_;
   Words words_;
   double size_ = 0.0, travel_ = 0.0;
   FailureDetector detector_;
@@ -917,13 +919,16 @@ private:
 // fills of eight); the upper punch then rises at a constant speed. The pull is the force of the bed
 // on the upper glued layer, -F_z (the compact, still compressed at the start, first unloads, then
 // pulls). Failure (FailureDetector): the pull, smoothed over an opening of 0.02 % of the height H,
-// has fallen to end_fraction of its peak, looked for once the punch has opened 1 % of H past the
-// first pull. Tensile strength F_peak / (pi R^2).
+// has fallen to end_fraction of its peak, looked for once the smoothed pull has stayed positive
+// over an opening of 1 % of H (a blip of pull as the glue takes hold armed it at the start
+// before, and the first dip of the pull after the springback passed for the failure: 23-37 Pa
+// where the compacts hold 59-173 Pa, and 0.27 Pa in one fill). Tensile strength F_peak / (pi R^2).
 class Tensile final : public StrengthTest {
 public:
   explicit Tensile(const io::TensileStage& s)
       : StrengthTest(s.end_fraction, s.max_strain, 2e-4, 0.01,
-                     {"tensile test", "the punches opened", "pull"}),
+                     {"tensile test", "the punches opened", "pull"},
+                     FailureDetector::Arming::positive_force),
         spec_(s) {}
   void begin(StageContext& c) override {
     const double height = upper(c).point.z - lower(c).point.z;

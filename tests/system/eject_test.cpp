@@ -176,10 +176,9 @@ TEST(TensileSlow, AdhesiveCompactPullsApartAFrictionalOneBarely) {
   // fraction of it (the die wall's friction on the glued layers is not part of the pull).
   // With glue_depth (half a diameter) the glue also holds the face's particles that no longer
   // touch it: more of them, and a compact that pulls as well.
-  // One pull of so small a compact is a sample of a wide scatter: over the fills of seeds 7-12
-  // the JKR compact held 0.3-200 Pa, and a change of the trajectories in the last bits (the lists'
-  // rebuild steps) took fill 7 from 93 to 25 Pa. So each compact is pulled from three fills and
-  // their median is compared.
+  // One pull of so small a compact is a sample: over the fills of seeds 7-14 the JKR compact
+  // holds 59-173 Pa, the frictional one 0-57 Pa. So each compact is pulled from three fills and
+  // their medians are compared.
   struct Pull {
     double strength, glued_upper, glued_lower;
   };
