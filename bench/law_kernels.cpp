@@ -47,8 +47,9 @@ void run_law(benchmark::State& state, const contact::ContactModel& model) {
 }
 
 // A batch of `count` touching pairs of 0.5 mm spheres at random overlaps up to 4 % of R*, random
-// velocities and spins, springs and (for the tabulated law) histories: half of them unloading.
-void fill_batch(engine::PairBatch& b, std::size_t count) {
+// velocities and spins, springs and (for the tabulated law) histories: a fraction `loading` of
+// them on the loading curve, the others unloading.
+void fill_batch(engine::PairBatch& b, std::size_t count, double loading = 0.5) {
   Rng rng(2);
   b.size = count;
   for (std::size_t q = 0; q < count; ++q) {
@@ -60,7 +61,7 @@ void fill_batch(engine::PairBatch& b, std::size_t count) {
     b.vjx[q] = rng.uniform(-1e-3, 1e-3), b.vjy[q] = rng.uniform(-1e-3, 1e-3), b.vjz[q] = 0.0;
     b.wix[q] = b.wiy[q] = b.wiz[q] = b.wjx[q] = b.wjy[q] = b.wjz[q] = rng.uniform(-1.0, 1.0);
     b.xix[q] = rng.uniform(-1e-7, 1e-7), b.xiy[q] = rng.uniform(-1e-7, 1e-7), b.xiz[q] = 0.0;
-    const double h_max = overlap * (rng.uniform() < 0.5 ? 1.0 : 1.05);
+    const double h_max = overlap * (rng.uniform() < loading ? 1.0 : 1.05);
     b.history[0][q] = h_max;
     b.history[1][q] = 5e3 * h_max;
     b.history[2][q] = std::sqrt(2.0 * 1.43 * 2.5e-4 * h_max);
@@ -87,7 +88,9 @@ BENCHMARK(BM_HertzMindlinBatch)->Arg(16)->Arg(23)->Arg(24)->Arg(31)->Arg(32)->Ar
 static void BM_TabulatedBatch(benchmark::State& state) {
   const contact::Tabulated::Params p = cli::benchmark_tabulated(static_cast<int>(state.range(1)));
   engine::PairBatch b;
-  fill_batch(b, static_cast<std::size_t>(state.range(0)));
+  // (third argument: the loading contacts in percent; the die benchmark's bed: about a fifth)
+  fill_batch(b, static_cast<std::size_t>(state.range(0)),
+             state.range(2) > 0 ? static_cast<double>(state.range(2)) / 100.0 : 0.5);
   double history[engine::PairBatch::kHistoryValues][engine::PairBatch::kCapacity];
   std::copy(&b.history[0][0], &b.history[0][0] + sizeof(history) / sizeof(double), &history[0][0]);
   for (auto _ : state) {
@@ -101,11 +104,13 @@ static void BM_TabulatedBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_TabulatedBatch)
-    ->Args({23, 60})
-    ->Args({24, 60})
-    ->Args({32, 1})
-    ->Args({32, 60})
-    ->Args({32, 300});
+    ->Args({23, 60, 50})
+    ->Args({24, 60, 50})
+    ->Args({32, 1, 50})
+    ->Args({32, 60, 50})
+    ->Args({32, 300, 50})
+    ->Args({16, 60, 20}) // the die benchmark's batches: 16 pairs, a fifth of them loading
+    ->Args({17, 60, 20});
 
 static void BM_HertzMindlinEvaluate(benchmark::State& state) {
   run_law(state, {cli::peers_hertz_mindlin(), 0.0});

@@ -39,7 +39,7 @@ void one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin
   const PairIndex* pairs = c.pairs.data();
   const Vec3* x = p.x.data();
   const double* radius = p.radius.data();
-  std::size_t n = 0, opened = 0;
+  std::size_t n = out.touching, opened = 0;
   // Without a branch on the outcome (half the candidates do not touch: it would be mispredicted
   // half the time): every candidate is written at position n, which advances only if it touches.
   for (std::size_t k = begin; k < end; ++k) {
@@ -85,7 +85,7 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
   const std::size_t ahead_end = c.size() > kLookahead ? c.size() - kLookahead : 0;
   const __m512i low = _mm512_set1_epi64(0xffffffffLL);
   const __m512d zero = _mm512_setzero_pd();
-  std::size_t n = 0, opened = 0;
+  std::size_t n = out.touching, opened = 0;
   for (std::size_t k = begin; k < end; k += 8) {
     for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
       prefetch(p.x.data() + pairs[a + kLookahead].j);

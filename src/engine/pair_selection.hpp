@@ -19,15 +19,16 @@
 namespace tamp::engine {
 
 struct PairSelection {
-  std::size_t touching = 0; // candidates selected into the batch, slots 0 .. touching-1
-  std::size_t opened = 0;   // candidates that touched and no longer do, in opened_slot
+  std::size_t touching = 0; // the batch's pairs, slots 0 .. touching-1 (a scan appends to them)
+  std::size_t opened = 0;   // candidates of the last scan that touched and no longer do
   std::uint32_t opened_slot[PairBatch::kCapacity];
 };
 
-// Candidates begin .. end-1 of c (end - begin <= PairBatch::kCapacity): a candidate touches where
-// !(|x_j - x_i|^2 >= (r_i + r_j)^2) (so NaN counts as touching, as on the scalar path), or, with
-// `holds_apart` (a cohesive law), where it touched at the last evaluation. Fills batch.dx .. dz
-// (the nearest image in a periodic box), ri, rj and slot[] for the touching ones, in order.
+// Candidates begin .. end-1 of c (out.touching + end - begin <= PairBatch::kCapacity): a candidate
+// touches where !(|x_j - x_i|^2 >= (r_i + r_j)^2) (so NaN counts as touching, as on the scalar
+// path), or, with `holds_apart` (a cohesive law), where it touched at the last evaluation. Appends
+// batch.dx .. dz (the nearest image in a periodic box), ri, rj and slot[] of the touching ones, in
+// order, after the out.touching already in the batch; lists the opened ones of this scan alone.
 void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
                      std::size_t end, bool holds_apart, const PeriodicXY& periodic,
                      PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;

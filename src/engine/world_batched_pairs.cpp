@@ -212,6 +212,8 @@ void World::compute_pair_forces_batched() {
   const double dt = settings_.dt;
   const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
+  const std::size_t scan_block =
+      2 * touching_pairs_ < np ? PairBatch::kCapacity / 4 : PairBatch::kCapacity;
   std::size_t touching = 0;
   double worst = 0.0, scan_ticks = 0.0;
   const bool clock = time_stages_;
@@ -237,20 +239,32 @@ void World::compute_pair_forces_batched() {
     const std::size_t first_batch = thread_first_batch_[t], end_batch = thread_first_batch_[t + 1];
     const double started = omp_get_wtime();
     double done = 0.0;
-    for (std::size_t block = first_batch; block < end_batch; ++block) {
+    for (std::size_t block = first_batch; block < end_batch; ++block)
       done += static_cast<double>(batch_work_[block]);
-      const std::size_t end = std::min(np, (block + 1) * PairBatch::kCapacity);
-      // Which pairs touch (engine/pair_selection.hpp); pairs that have just come apart are
-      // opened, their slots zeroed.
-      const std::uint64_t scan_start = clock ? stage_ticks() : 0;
+    // In a sparse bed (fewer than half the candidates touching at the last evaluation: the
+    // tabulated law's die benchmark, a wide size distribution's), the candidates are scanned a
+    // quarter block at a time and their touching pairs gathered into the batch until the next
+    // scan might not fit: a batch per block of kCapacity candidates held 16 pairs on average
+    // there, and its kernels' passes and their last partial vector cost per batch. A dense bed
+    // (40 of 64 in the Hertz-Mindlin benchmark) keeps a batch per block: gathered, it ran slower.
+    // The pairs are evaluated and added in the same order either way: the same bits.
+    const std::size_t range_end = std::min(np, end_batch * PairBatch::kCapacity);
+    for (std::size_t next = first_batch * PairBatch::kCapacity; next < range_end;) {
       PairSelection selected;
-      select_touching(c, p, block * PairBatch::kCapacity, end, cohesive, settings_.periodic, batch,
-                      slot, selected);
-      for (std::size_t o = 0; o < selected.opened; ++o) {
-        const std::uint32_t k = selected.opened_slot[o];
-        c.touching[k] = 0;
-        c.state.clear(k);
-        c.clear_results(k);
+      const std::uint64_t scan_start = clock ? stage_ticks() : 0;
+      while (next < range_end &&
+             selected.touching + std::min(scan_block, range_end - next) <= PairBatch::kCapacity) {
+        const std::size_t end = std::min(range_end, next + scan_block);
+        // Which pairs touch (engine/pair_selection.hpp); pairs that have just come apart are
+        // opened, their slots zeroed.
+        select_touching(c, p, next, end, cohesive, settings_.periodic, batch, slot, selected);
+        for (std::size_t o = 0; o < selected.opened; ++o) {
+          const std::uint32_t k = selected.opened_slot[o];
+          c.touching[k] = 0;
+          c.state.clear(k);
+          c.clear_results(k);
+        }
+        next = end;
       }
       const std::size_t n = selected.touching;
       if (clock) scan_ticks += static_cast<double>(stage_ticks() - scan_start);

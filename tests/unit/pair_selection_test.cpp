@@ -1,11 +1,13 @@
 // The scan of candidate pairs (engine/pair_selection.hpp): eight at a time selects the same pairs,
 // with the same bits, as one at a time, for every block length, with touching flags, cohesion and
 // NaN positions.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <gtest/gtest.h>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "engine/pair_selection.hpp"
 
@@ -78,6 +80,47 @@ TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
   EXPECT_GT(selected, 1000u);
   EXPECT_GT(opened, 100u);
   EXPECT_GT(nan, 10u);
+}
+
+TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
+  // The pair stage gathers the touching pairs of several scans into one batch (a sparse bed):
+  // scans of 16 candidates in turn give the batch one scan of all of them gives, and each lists
+  // the pairs it opened.
+  const PeriodicXY none;
+  const Scene s = scene(4);
+  std::size_t appended = 0, opened_pairs = 0;
+  for (const bool eight : {false, true}) {
+    if (eight && !avx512_scan_available()) continue;
+    auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
+                    PairSelection& out) {
+      if (eight)
+        select_touching_by_eight(s.c, s.p, begin, end, false, b, slot, out);
+      else
+        select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
+    };
+    for (std::size_t begin = 0; begin + 64 <= s.c.size(); begin += 125) {
+      PairBatch whole, pieces;
+      std::uint32_t whole_slot[PairBatch::kCapacity], pieces_slot[PairBatch::kCapacity];
+      PairSelection all, piecewise;
+      scan(begin, begin + 64, whole, whole_slot, all);
+      std::vector<std::uint32_t> opened;
+      std::size_t after_first = 0;
+      for (std::size_t from = begin; from < begin + 64; from += 16) {
+        scan(from, from + 16, pieces, pieces_slot, piecewise);
+        if (from == begin) after_first = piecewise.touching;
+        opened.insert(opened.end(), piecewise.opened_slot,
+                      piecewise.opened_slot + piecewise.opened);
+      }
+      appended += after_first > 0 && all.touching > after_first ? 1 : 0;
+      opened_pairs += opened.size();
+      piecewise.opened = opened.size();
+      std::copy(opened.begin(), opened.end(), piecewise.opened_slot);
+      expect_same(all, whole, whole_slot, piecewise, pieces, pieces_slot);
+    }
+  }
+  // The cases were there: batches whose later pieces appended to the first's, opened pairs.
+  EXPECT_GT(appended, 3u);
+  EXPECT_GT(opened_pairs, 0u);
 }
 
 TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
