@@ -757,11 +757,18 @@ protected:
       return finish(
           c, fmt::format("failure: {} fell to {:g} of its peak", words_.force, end_fraction_));
     if (travel >= max_strain_ * size_) {
-      c.warnings.push_back(fmt::format(
-          "{}: {} {:g} of the {} without a failure (the {} did not fall to {:g} of its peak); "
-          "the strength reported is the highest {}",
-          words_.test, words_.travelled, max_strain_, size_word(), words_.force, end_fraction_,
-          words_.force));
+      if (!(detector_.peak() > 0.0)) // not a strength: the specimen never took the load
+        c.warnings.push_back(fmt::format(
+            "{}: {} {:g} of the {} and the {} never rose above zero: the strength reported, 0, "
+            "is not a measurement{}",
+            words_.test, words_.travelled, max_strain_, size_word(), words_.force,
+            never_loaded_hint()));
+      else
+        c.warnings.push_back(fmt::format(
+            "{}: {} {:g} of the {} without a failure (the {} did not fall to {:g} of its peak); "
+            "the strength reported is the highest {}",
+            words_.test, words_.travelled, max_strain_, size_word(), words_.force, end_fraction_,
+            words_.force));
       return finish(c, "max_strain");
     }
     return false;
@@ -771,6 +778,8 @@ protected:
 
   virtual void stop(StageContext& c) = 0; // the loading walls come to rest
   virtual const char* size_word() const = 0;
+  // What to try when the specimen never took the load within max_strain (", ..." or "").
+  virtual const char* never_loaded_hint() const { return ""; }
   virtual void save_own(BinaryWriter&) const {}
   virtual void load_own(BinaryReader&) {}
 
@@ -968,6 +977,10 @@ public:
 private:
   void stop(StageContext& c) override { hold_wall_here(upper(c), c.world.time()); }
   const char* size_word() const override { return "height"; }
+  const char* never_loaded_hint() const override {
+    return " (a compact pulled straight from the press springs back first: raise max_strain, or "
+           "release and re-press it before the test, as seed 001 does)";
+  }
   void save_own(BinaryWriter& out) const override {
     out.put(start_z_);
     out.put<std::uint64_t>(glued_[0]), out.put<std::uint64_t>(glued_[1]);

@@ -254,4 +254,23 @@ TEST(TensileSlow, NoParticleLeavesThroughAGluedFace) {
   EXPECT_GT(strength->value, 0.0);
 }
 
+TEST(TensileSlow, APullThatNeverStartedIsNotReportedAsAStrength) {
+  // With the punch stopped at 2 % of the height, the compact pulled straight from the press is
+  // still springing back (it pulls only after 8-10 %): no pull at all, which the warning says
+  // instead of passing 0 off as the strength.
+  const std::string text = small_compact_pulled("max_strain = 0.02\n");
+  const io::Model model = io::parse_case(text, "tensile_short.toml", "");
+  process::RunOptions options;
+  options.out_dir = testing::TempDir() + "/tensile_short";
+  options.force = true;
+  options.progress = false;
+  const process::RunSummary s = process::run_case(model, options);
+  bool said = false;
+  for (const auto& w : s.warnings)
+    said |= w.find("never rose above zero") != std::string::npos &&
+            w.find("raise max_strain") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(s.stages.back().ended_by, "max_strain");
+}
+
 } // namespace tamp_tests::system_eject_test
