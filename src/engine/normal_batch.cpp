@@ -20,6 +20,7 @@ using contact::DampingStiffness;
 using contact::Eepa;
 using contact::HertzMindlin;
 using contact::Luding;
+using contact::SoEquilibrium;
 using contact::Tabulated;
 
 // contact/luding.hpp's evaluate() up to its spring, line by line; its if-else chain on the branch
@@ -210,6 +211,69 @@ template <DampingStiffness Damping>
   }
 }
 
+// contact/so_equilibrium.hpp's evaluate() up to its spring, in two vectorised passes around the
+// update of h_eq. The first finds the contacts whose h_eq moves (|F_s| beyond the threshold, as
+// update_h_eq() tests it); only those call the law's own update_h_eq() (its Newton iterations),
+// the others keep their h_eq (the dead band). Products of factors that do not depend on the
+// contact are taken out of the loop only where the law multiplies them first.
+[[gnu::always_inline]] inline void so_equilibrium_pass(const SoEquilibrium::Params& p, double dt,
+                                                       PairBatch& b) noexcept {
+  const double four_thirds_e = (4.0 / 3.0) * p.e_eff, c_spring = p.c_spring;
+  const double threshold_factor = (2.0 / 3.0) * p.hardness * M_PI, c_area = p.c_area;
+  const double roughness = p.roughness;
+  const bool viscoelastic = p.mode == contact::SoMode::viscoelastic, fusion = p.fusion;
+  const bool literal = p.tension_friction == contact::SoTensionFriction::literal;
+  const double two_beta = 2.0 * p.beta, mindlin = 8.0 * p.g_eff;
+  const double damping_factor = 2.0 * contact::kSqrt5Over6 * p.beta, friction = p.friction;
+  const std::size_t count = b.size, lanes = b.lanes();
+  double* const h_eq = b.history[0];
+  double* const fused_of = b.history[1];
+  alignas(64) double sqrt_rh_of[PairBatch::kCapacity], moves_of[PairBatch::kCapacity];
+#pragma omp simd
+  for (std::size_t q = 0; q < lanes; ++q) {
+    const double h = b.overlap[q], r = b.r_eff[q], e = h_eq[q];
+    const double sqrt_rh = std::sqrt(r * h);
+    const double k =
+        four_thirds_e * sqrt_rh * SoEquilibrium::pow_three_halves(1.0 + c_spring * e / r);
+    const double fs = k * (h - e);
+    const double fth =
+        viscoelastic ? 0.0 : threshold_factor * h * r * (1.0 + c_area * e / r) * roughness;
+    const bool moves = fs > fth || (fusion && e > 0.0 && fs < -fth);
+    sqrt_rh_of[q] = sqrt_rh;
+    moves_of[q] = moves ? 1.0 : 0.0;
+  }
+  // The contacts whose h_eq moves, packed (branch-free: every lane is written at position m, which
+  // advances only if it moves), then the law's update for each.
+  alignas(64) std::uint32_t moving[PairBatch::kCapacity];
+  std::size_t moving_count = 0;
+  for (std::size_t q = 0; q < count; ++q) {
+    moving[moving_count] = static_cast<std::uint32_t>(q);
+    moving_count += moves_of[q] != 0.0 ? 1 : 0;
+  }
+  for (std::size_t m = 0; m < moving_count; ++m) {
+    const std::size_t q = moving[m];
+    h_eq[q] = SoEquilibrium::update_h_eq(p, b.r_eff[q], b.overlap[q], sqrt_rh_of[q], h_eq[q], dt);
+  }
+#pragma omp simd
+  for (std::size_t q = 0; q < lanes; ++q) {
+    const double h = b.overlap[q], r = b.r_eff[q], e = h_eq[q], sqrt_rh = sqrt_rh_of[q];
+    const bool fused = fusion && e > 0.0; // a bond breaks when h_eq returns to 0
+    const double spring_factor = SoEquilibrium::pow_three_halves(1.0 + c_spring * e / r);
+    const double kn = four_thirds_e * sqrt_rh * spring_factor;
+    const double fs_spring = kn * (h - e);
+    const bool open = !fused && fs_spring <= 0.0; // only fusion bonds attract
+    const double fs = open ? 0.0 : fs_spring;
+    const double eta = two_beta * std::sqrt(b.m_eff[q] * kn);
+    const double fn = open ? 0.0 : fs + eta * b.overlap_rate[q];
+    const double st = mindlin * sqrt_rh;
+    b.fn[q] = fn;
+    b.kt[q] = st;
+    b.ct[q] = damping_factor * std::sqrt(st * b.m_eff[q]);
+    b.limit[q] = literal ? friction * std::abs(fn) : friction * std::max(fn, 0.0);
+    fused_of[q] = fused ? 1.0 : 0.0;
+  }
+}
+
 // contact/hertz_mindlin.hpp's evaluate() up to its spring (engine/hertz_mindlin_lane.hpp).
 template <bool Clip>
 [[gnu::always_inline]] inline void hertz_mindlin_pass(const HertzMindlin::Params& p, PairBatch& b,
@@ -256,6 +320,14 @@ void evaluate_luding_normal_batch(const Luding::Params& params, PairBatch& batch
 #endif
 void evaluate_tabulated_normal_batch(const Tabulated::Params& params, PairBatch& batch) noexcept {
   tabulated_pass(params, batch);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void evaluate_so_equilibrium_normal_batch(const contact::SoEquilibrium::Params& params, double dt,
+                                          PairBatch& batch) noexcept {
+  so_equilibrium_pass(params, dt, batch);
 }
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)

@@ -11,6 +11,7 @@
 #include "contact/eepa.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "contact/luding.hpp"
+#include "contact/so_equilibrium.hpp"
 #include "contact/tabulated.hpp"
 #include "engine/pair_batch.hpp"
 
@@ -42,5 +43,13 @@ void evaluate_eepa_hertzian_normal_batch(const contact::Eepa::Params& params,
 // halving is one pass over the batch (a gather per contact).
 void evaluate_tabulated_normal_batch(const contact::Tabulated::Params& params,
                                      PairBatch& batch) noexcept;
+
+// So et al.'s equilibrium-overlap law (contact/so_equilibrium.hpp) at time step dt:
+// batch.history holds each contact's h_eq and fused flag on the way in and the new ones on the
+// way out; fn, kt, ct and limit are set for finish_tangential_batch. The update of h_eq (Newton's
+// method, to round-off) stays the law's own scalar call, made only for the contacts whose h_eq
+// moves (the others are in the law's dead band).
+void evaluate_so_equilibrium_normal_batch(const contact::SoEquilibrium::Params& params, double dt,
+                                          PairBatch& batch) noexcept;
 
 } // namespace tamp::engine

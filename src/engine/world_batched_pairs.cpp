@@ -92,6 +92,12 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     evaluate_normal_part_batched(
         std::array{offsetof(State, h_max), offsetof(State, f0), offsetof(State, a0)},
         [&] { evaluate_tabulated_normal_batch(params, b); }, slot, c, b, opened);
+  } else if constexpr (std::is_same_v<Params, contact::SoEquilibrium::Params>) {
+    // Likewise, its update of h_eq contact by contact where it moves (1.5-1.75x Hertz-Mindlin's
+    // whole run per contact before, contact by contact).
+    evaluate_normal_part_batched(
+        std::array{offsetof(State, h_eq), offsetof(State, fused)},
+        [&] { evaluate_so_equilibrium_normal_batch(params, dt, b); }, slot, c, b, opened);
   } else if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
     // EEPA's usual exponents at compile time (Hertz-like 3/2, linear 1): 16 % off its die
     // benchmark.

@@ -351,6 +351,17 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForTabulated) {
       "tamp_fast_tabulated.toml", "yield_stress = \"0.2 MPa\""));
 }
 
+// So et al.'s law in its batched normal part (engine/normal_batch.hpp), with the area and spring
+// factors (the update's Newton iterations) and fusion bonds, yielding at about 0.1 R*. (Release
+// only, for CI time.)
+TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForSoEquilibrium) {
+  expect_fast_paths_give_the_reference_bits(case_with_pair_law(
+      "normal = \"so_equilibrium\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
+      "so_equilibrium = { relaxation_time = \"2 us\", area_factor = 2, spring_factor = 5, "
+      "consolidation_limit = 0.6 }",
+      "tamp_fast_so_equilibrium.toml", "hardness = \"10 MPa\"\nfuses = true"));
+}
+
 // EEPA in seed 003's linear form: k1 and a constant k_adh given, the adhesive branch reached.
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForLinearEepa) {
   expect_fast_paths_give_the_reference_bits(case_with_pair_law(

@@ -6,6 +6,7 @@
 
 #include "contact/eepa.hpp"
 #include "contact/luding.hpp"
+#include "contact/so_equilibrium.hpp"
 #include "contact/tabulated.hpp"
 #include "core/rng.hpp"
 #include "engine/normal_batch.hpp"
@@ -16,6 +17,7 @@ namespace tamp_tests::unit_normal_batch_test {
 using namespace tamp;
 using contact::Eepa;
 using contact::Luding;
+using contact::SoEquilibrium;
 using contact::Tabulated;
 using test::same_bits;
 
@@ -265,6 +267,70 @@ void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
       << "no contact on the adhesive branch drawn";
 }
 
+// So et al. on the benchmark's material (E* 5.5e7 Pa, first yield at h/R* = 0.005), fusion on,
+// with or without the area and spring factors (Newton's iterations, or one step), in the plastic
+// or the viscoelastic mode, with the exponential or the explicit update.
+SoEquilibrium::Params so_equilibrium(bool factors, contact::SoMode mode, contact::SoUpdate update,
+                                     contact::SoTensionFriction tension) {
+  SoEquilibrium::Params p;
+  p.e_eff = 5.5e7;
+  p.g_eff = 2.2e7;
+  p.hardness = 2.0 * p.e_eff * std::sqrt(0.005) / M_PI;
+  p.t_rel = update == contact::SoUpdate::explicit_euler ? 5e-6 : 1e-6;
+  p.c_area = factors ? 2.0 : 0.0;
+  p.c_spring = factors ? 5.0 : 0.0;
+  p.fusion = true;
+  p.mode = mode;
+  p.update = update;
+  p.tension_friction = tension;
+  p.beta = 0.3;
+  p.friction = 0.5;
+  return p;
+}
+
+// Which part of the law contact q is on, from the law's own numbers.
+enum class SoBranch { dead_band, consolidating, detaching, open };
+
+void check_so_equilibrium(const SoEquilibrium::Params& p, std::uint64_t seed) {
+  Rng rng(seed);
+  Draw<SoEquilibrium::State> draw;
+  auto& [b, states, kins] = draw;
+  for (std::size_t q = 0; q < b.size; ++q) {
+    contact::Kinematics& k = kins[q];
+    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
+    // fresh, or consolidated (fused) to up to 2 % of R*; an overlap far below h_eq (a bond
+    // pulled hard enough to detach), or from half of it to well past the yield (h/R* = 0.005)
+    SoEquilibrium::State& s = states[q];
+    const double kind = rng.uniform();
+    s.h_eq = kind < 0.3 ? 0.0 : rng.uniform(0.0, 0.02) * k.r_eff;
+    s.fused = s.h_eq > 0.0 ? 1.0 : 0.0;
+    k.overlap = rng.uniform() < 0.25
+                    ? s.h_eq * rng.uniform(0.02, 0.5)
+                    : s.h_eq * rng.uniform(0.5, 1.5) + rng.uniform(0.0, 0.01) * k.r_eff;
+    k.overlap = std::max(k.overlap, 1e-9);
+    put_kinematics(b, q, k);
+    b.history[0][q] = s.h_eq, b.history[1][q] = s.fused;
+  }
+  engine::evaluate_so_equilibrium_normal_batch(p, 1e-6, b);
+  int branches[4] = {};
+  for (std::size_t q = 0; q < b.size; ++q) {
+    SpringInputs in;
+    const auto [f, next] = contact::evaluate(p, states[q], kins[q], RecordSpring{&in});
+    expect_the_laws_bits(b, q, in, f.normal, {next.h_eq, next.fused});
+    using enum SoBranch;
+    const SoBranch branch = next.h_eq > states[q].h_eq   ? consolidating
+                            : next.h_eq < states[q].h_eq ? detaching
+                            : f.normal == 0.0            ? open
+                                                         : dead_band;
+    ++branches[static_cast<int>(branch)];
+  }
+  EXPECT_GT(branches[static_cast<int>(SoBranch::consolidating)], 0) << "no consolidation drawn";
+  EXPECT_GT(branches[static_cast<int>(SoBranch::detaching)], 0) << "no detaching bond drawn";
+  if (p.mode == contact::SoMode::plastic) { // (viscoelastic: no threshold, every h_eq moves)
+    EXPECT_GT(branches[static_cast<int>(SoBranch::dead_band)], 0) << "no dead band drawn";
+  }
+}
+
 } // namespace
 
 TEST(NormalBatch, EepaAtThreeHalvesGivesTheLawsBitsOnEveryBranch) {
@@ -279,6 +345,16 @@ TEST(NormalBatch, EepaAtThreeHalvesGivesTheLawsBitsOnEveryBranch) {
 TEST(NormalBatch, TabulatedGivesTheLawsBitsOnEveryBranch) {
   for (const std::size_t rows : {2, 3, 6, 61, 300}) // one halving and several, odd and even
     check_tabulated(tabulated(rows), 30 + rows);
+}
+
+TEST(NormalBatch, SoEquilibriumGivesTheLawsBitsOnEveryBranch) {
+  using contact::SoMode, contact::SoUpdate, contact::SoTensionFriction;
+  std::uint64_t seed = 60;
+  for (const bool factors : {true, false})
+    for (const auto mode : {SoMode::plastic, SoMode::viscoelastic})
+      for (const auto update : {SoUpdate::exponential, SoUpdate::explicit_euler})
+        for (const auto tension : {SoTensionFriction::literal, SoTensionFriction::none})
+          check_so_equilibrium(so_equilibrium(factors, mode, update, tension), ++seed);
 }
 
 TEST(NormalBatch, LudingGivesTheLawsBitsOnEveryBranch) {
