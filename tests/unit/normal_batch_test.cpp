@@ -64,6 +64,19 @@ void put_kinematics(engine::PairBatch& b, std::size_t q, const contact::Kinemati
   b.r_eff[q] = k.r_eff, b.m_eff[q] = k.m_eff;
 }
 
+// Each contact of `draw`: its kinematics (R* 0.1-0.5 mm, m* 0.1-1 mg, dt 1 us) drawn, then
+// `draw_contact(q, kinematics, state)` draws its State and overlap and sets the batch's history
+// values; the kinematics go into the batch.
+template <class State, class DrawContact>
+void draw_contacts(Rng& rng, Draw<State>& draw, DrawContact draw_contact) {
+  for (std::size_t q = 0; q < draw.b.size; ++q) {
+    contact::Kinematics& k = draw.kins[q];
+    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
+    draw_contact(q, k, draw.states[q]);
+    put_kinematics(draw.b, q, k);
+  }
+}
+
 // The batch's outputs for contact q (fn, kt, ct, limit, then the law's history values) against
 // the law's own, bit for bit.
 void expect_the_laws_bits(const engine::PairBatch& b, std::size_t q, const SpringInputs& in,
@@ -97,18 +110,14 @@ void check_luding(const Luding::Params& p, std::uint64_t seed) {
   Rng rng(seed);
   Draw<Luding::State> draw;
   auto& [b, states, kins] = draw;
-  for (std::size_t q = 0; q < b.size; ++q) {
-    contact::Kinematics& k = kins[q];
-    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
+  draw_contacts(rng, draw, [&](std::size_t q, contact::Kinematics& k, Luding::State& s) {
     const double reach = 0.1 * k.r_eff; // past delta*_max = 5/4 phi_f 2R* = 0.125 R* for some
     k.overlap = rng.uniform(0.0, reach);
     // fresh, below the overlap (virgin loading), or above it (un/reloading or adhesive)
     const double kind = rng.uniform();
-    states[q].delta_max =
-        kind < 0.15 ? 0.0 : rng.uniform(0.0, kind < 0.4 ? k.overlap : 2.0 * reach);
-    put_kinematics(b, q, k);
-    b.history[0][q] = states[q].delta_max;
-  }
+    s.delta_max = kind < 0.15 ? 0.0 : rng.uniform(0.0, kind < 0.4 ? k.overlap : 2.0 * reach);
+    b.history[0][q] = s.delta_max;
+  });
   engine::evaluate_luding_normal_batch(p, b);
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
@@ -224,11 +233,8 @@ void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
   Rng rng(seed);
   Draw<Eepa::State> draw;
   auto& [b, states, kins] = draw;
-  for (std::size_t q = 0; q < b.size; ++q) {
-    contact::Kinematics& k = kins[q];
-    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
+  draw_contacts(rng, draw, [&](std::size_t q, contact::Kinematics& k, Eepa::State& s) {
     // fresh, or with a history: a largest overlap, its plastic overlap, an adhesive stiffness
-    Eepa::State& s = states[q];
     const double kind = rng.uniform();
     if (kind > 0.15) {
       s.delta_max = rng.uniform(1e-7, 2e-5);
@@ -243,9 +249,8 @@ void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
     k.overlap = kind < 0.4   ? s.delta_max + rng.uniform(1e-8, 1e-5)
                 : kind < 0.7 ? rng.uniform(s.delta_p, s.delta_max)
                              : std::max(s.delta_p * rng.uniform(0.5, 1.02), 1e-9);
-    put_kinematics(b, q, k);
     b.history[0][q] = s.delta_max, b.history[1][q] = s.delta_p, b.history[2][q] = s.k_adh;
-  }
+  });
   engine::evaluate_eepa_hertzian_normal_batch(p, b);
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
@@ -295,12 +300,9 @@ void check_so_equilibrium(const SoEquilibrium::Params& p, std::uint64_t seed) {
   Rng rng(seed);
   Draw<SoEquilibrium::State> draw;
   auto& [b, states, kins] = draw;
-  for (std::size_t q = 0; q < b.size; ++q) {
-    contact::Kinematics& k = kins[q];
-    k = draw_kinematics(rng, 1e-4, 5e-4, 1e-7, 1e-6, 1e-6);
+  draw_contacts(rng, draw, [&](std::size_t q, contact::Kinematics& k, SoEquilibrium::State& s) {
     // fresh, or consolidated (fused) to up to 2 % of R*; an overlap far below h_eq (a bond
     // pulled hard enough to detach), or from half of it to well past the yield (h/R* = 0.005)
-    SoEquilibrium::State& s = states[q];
     const double kind = rng.uniform();
     s.h_eq = kind < 0.3 ? 0.0 : rng.uniform(0.0, 0.02) * k.r_eff;
     s.fused = s.h_eq > 0.0 ? 1.0 : 0.0;
@@ -308,9 +310,8 @@ void check_so_equilibrium(const SoEquilibrium::Params& p, std::uint64_t seed) {
                     ? s.h_eq * rng.uniform(0.02, 0.5)
                     : s.h_eq * rng.uniform(0.5, 1.5) + rng.uniform(0.0, 0.01) * k.r_eff;
     k.overlap = std::max(k.overlap, 1e-9);
-    put_kinematics(b, q, k);
     b.history[0][q] = s.h_eq, b.history[1][q] = s.fused;
-  }
+  });
   engine::evaluate_so_equilibrium_normal_batch(p, 1e-6, b);
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
