@@ -4,9 +4,9 @@
 //
 // Four kernels: Hertz-Mindlin in full (kinematics, law, spring, torques); the kinematics alone
 // for every other law, whose normal force the engine then takes from a batched normal part
-// (engine/normal_batch.hpp: Luding, tabulated, EEPA at 3/2) or contact by contact from the law's
-// own function; the tangential springs, forces and torques of those laws; and the rolling
-// torques, for any law. All four are written branch-free:
+// (engine/normal_batch.hpp: Luding, tabulated, EEPA at 3/2, So et al.) or contact by contact
+// from the law's own function; the tangential springs, forces and torques of those laws; and the
+// rolling torques, for any law. All four are written branch-free:
 // every operation is the scalar path's (World::compute_pair_forces, the laws' evaluate(),
 // tangential_spring()), in the same order and without contraction into fused multiply-adds, so a
 // batch gives the scalar path's bits exactly (tests/unit/ pair_batch_test.cpp, and the die
