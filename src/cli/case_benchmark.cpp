@@ -38,7 +38,7 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     const std::int64_t rebuilds_before = world.rebuilds();
     const auto t0 = std::chrono::steady_clock::now();
     while (!stage->done(ctx)) {
-      world.step();
+      world.advance(); // as run_stages() steps
       ++t.steps;
       double contacts = static_cast<double>(world.touching_pairs());
       pair_contact_steps += contacts;
@@ -49,6 +49,7 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
       if (upper.contacts > 0)
         ctx.min_bed_height = std::min(ctx.min_bed_height, upper.point.z - lower.point.z);
     }
+    world.finish_step();
     t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     t.rebuilds = static_cast<long>(world.rebuilds() - rebuilds_before);
     if (spec.name == "press" || spec.name == "hold")

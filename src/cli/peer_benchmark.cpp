@@ -178,12 +178,13 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   double contact_steps = 0.0, pair_contact_steps = 0.0;
   world.time_stages(true);
   for (long s = 0; s < o.timed_steps; ++s) {
-    world.step();
+    world.advance(); // as run_stages() steps (World::advance())
     double contacts = static_cast<double>(world.touching_pairs());
     pair_contact_steps += contacts;
     for (const auto& w : world.walls) contacts += static_cast<double>(w.contacts);
     contact_steps += contacts;
   }
+  world.finish_step();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const engine::StageSeconds stages = world.stage_seconds();
 

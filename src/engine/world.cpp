@@ -31,6 +31,7 @@ World::World(EngineSettings settings, std::size_t n_materials,
 }
 
 void World::add_wall(Wall w) {
+  finish_step();
   walls.push_back(std::move(w));
   WallContacts wc; // no entries until the next force evaluation lists them
   wc.state.set_words(state_words_);
@@ -41,6 +42,7 @@ void World::add_wall(Wall w) {
 
 void World::add_particle(std::int64_t id, const Vec3& x, double radius, double density,
                          std::uint16_t material) {
+  finish_step();
   particles.add(id, x, radius, density * settings_.mass_scale, material);
   kicks_valid_ = false;
   wall_reach_valid_ = false; // the walls' entries are listed again
@@ -50,6 +52,7 @@ void World::add_particle(std::int64_t id, const Vec3& x, double radius, double d
 
 void World::add_clump(std::int64_t id, const Vec3& x, const Quaternion& q,
                       const powder::ClumpSpec& clump, double density, std::uint16_t material) {
+  finish_step();
   kicks_valid_ = false;
   const double rho = density * settings_.mass_scale;
   const double mass = rho * clump.volume;
@@ -249,6 +252,7 @@ void World::find_attached() {
 }
 
 void World::attach(const std::vector<std::size_t>& slots, std::size_t w) {
+  finish_step();
   // A particle glued to a wall moves with it and no longer meets it (its contact with the face
   // would be frozen at the overlap of the moment it was glued); the wall goes on meeting every
   // other particle, so none passes through it (update_wall_entries leaves the glued out).
@@ -279,6 +283,7 @@ Vec3 World::attached_force(std::size_t w) const {
 }
 
 std::vector<std::int64_t> World::remove_particles(const std::vector<std::size_t>& slots) {
+  finish_step();
   std::vector<std::uint8_t> drop(particles.size(), 0);
   std::vector<std::int64_t> ids;
   for (const std::size_t s : slots) {
@@ -537,24 +542,69 @@ void World::refresh_kicks() {
   kicks_valid_ = true;
 }
 
+namespace {
+// The closing half kick of a particle (v += dt/2 F / m, omega += dt/2 T / I) and the velocity
+// cap; returns |v|^2 before the cap (NaN for a runaway). The one place both integration passes
+// take it from, so the fused pass gives the same bits as the two passes.
+inline double close_kick(Vec3& v, Vec3& omega, double kick_v, double kick_omega, const Vec3& force,
+                         const Vec3& torque, double cap, std::size_t& capped) {
+  v += kick_v * force;
+  omega += kick_omega * torque;
+  const double v2 = norm2(v);
+  if (cap > 0.0 && v2 > cap * cap) {
+    v *= cap / std::sqrt(v2);
+    ++capped;
+  }
+  return v2;
+}
+} // namespace
+
 void World::step() {
+  advance();
+  finish_step();
+}
+
+void World::advance() {
   if (!forces_valid_) compute_forces();
   auto& p = particles;
   const std::size_t n = p.size();
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
+  const double cap = settings_.velocity_cap;
   refresh_kicks();
   // The drift measures each displacement since the last build as it moves the particle (one pass
   // over the positions, not two), where no particle moves after it: drifts_since_build().
   const bool check_drift =
       x_at_build_.size() == n && attached_slots_.empty() && bodies_.size() == 0;
   LargestDrifts drifts;
+  if (kick_pending_) {
+    // The last step's closing half kick and this step's opening one in one pass over the
+    // particles (the same operations in the same order as two passes): at 200k particles the
+    // passes stream every particle's state from memory, twice, each step.
+    double vmax2 = 0.0;
+    std::size_t capped = 0;
+#pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) \
+    reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v2 = close_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
+                                   p.torque[i], cap, capped);
+      vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
+      p.v[i] += kick_v_[i] * p.force[i];
+      p.omega[i] += kick_omega_[i] * p.torque[i];
+      p.x[i] += dt * p.v[i];
+      if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
+    }
+    max_speed2_ = vmax2;
+    capped_ = capped;
+    kick_pending_ = false;
+  } else {
 #pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += kick_v_[i] * p.force[i];
-    p.omega[i] += kick_omega_[i] * p.torque[i];
-    p.x[i] += dt * p.v[i];
-    if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
+    for (std::size_t i = 0; i < n; ++i) {
+      p.v[i] += kick_v_[i] * p.force[i];
+      p.omega[i] += kick_omega_[i] * p.torque[i];
+      p.x[i] += dt * p.v[i];
+      if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
+    }
   }
   // Attached particles move with their wall instead (this step's velocity of the wall).
   for (const std::size_t i : attached_slots_) {
@@ -578,21 +628,28 @@ void World::step() {
   drift_checked_ = check_drift;
   drifts_ = drifts;
   compute_forces();
+  refresh_kicks(); // a rebuild may have re-ordered the particles: kinetic_energy() reads them
+  // Attached particles and clumps take their velocities from their wall and body after the kick:
+  // their steps close at once.
+  kick_pending_ = true;
+  if (!attached_slots_.empty() || bodies_.size() > 0) finish_step();
+}
+
+void World::finish_step() {
+  if (!kick_pending_) return;
+  kick_pending_ = false;
+  auto& p = particles;
+  const std::size_t n = p.size();
+  const double half = 0.5 * settings_.dt;
   double vmax2 = 0.0;
   const double cap = settings_.velocity_cap;
   std::size_t capped = 0;
   refresh_kicks(); // a rebuild in compute_forces() may have re-ordered the particles
 #pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += kick_v_[i] * p.force[i];
-    p.omega[i] += kick_omega_[i] * p.torque[i];
-    // NaN compares false: !(a <= b) catches it as a runaway.
-    const double v2 = norm2(p.v[i]);
-    vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
-    if (cap > 0.0 && v2 > cap * cap) {
-      p.v[i] *= cap / std::sqrt(v2);
-      ++capped;
-    }
+    const double v2 = close_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
+                                 p.torque[i], cap, capped);
+    vmax2 = !(v2 <= vmax2) ? v2 : vmax2; // NaN compares false: a runaway is kept
   }
   for (const std::size_t i : attached_slots_) {
     p.v[i] = walls[static_cast<std::size_t>(p.attached[i])].velocity();
@@ -622,9 +679,16 @@ double World::kinetic_energy() const {
   const auto& p = particles;
   double clumps = 0.0;
   for (std::size_t b = 0; b < bodies_.size(); ++b) clumps += bodies_.kinetic_energy(b);
+  // An open step (advance()) is closed on a copy of each velocity, as finish_step() would.
+  const bool open = kick_pending_;
+  const double cap = settings_.velocity_cap;
   return clumps + deterministic_sum<double>(p.size(), [&](std::size_t i) {
            if (p.body[i] >= 0) return 0.0; // counted with its clump
-           return 0.5 * p.mass[i] * norm2(p.v[i]) + 0.5 * p.inertia[i] * norm2(p.omega[i]);
+           Vec3 v = p.v[i], omega = p.omega[i];
+           std::size_t capped = 0;
+           if (open)
+             close_kick(v, omega, kick_v_[i], kick_omega_[i], p.force[i], p.torque[i], cap, capped);
+           return 0.5 * p.mass[i] * norm2(v) + 0.5 * p.inertia[i] * norm2(omega);
          });
 }
 

@@ -56,8 +56,19 @@ public:
   // tamp never deletes a particle on its own.
   std::vector<std::int64_t> remove_particles(const std::vector<std::size_t>& slots);
 
-  // One velocity-Verlet step (translation and rotation).
+  // One velocity-Verlet step (translation and rotation): advance() and finish_step().
   void step();
+  // The step up to its forces; its closing half kick of the velocities waits for the next
+  // advance(), which does it in the same pass over the particles as its own opening half kick
+  // (the same bits as step() after step()). Until finish_step() the velocities are the
+  // half-step ones and capped_particles() and check_stability()'s speed are the step before's:
+  // call finish_step() before reading velocities, writing outputs or a checkpoint, or changing
+  // the particles (the World's own mutators and pair_forces()/save() see to it or refuse).
+  // Steps with attached particles or clumps close at once.
+  void advance();
+  // Closes the last step (its half kick of the velocities) if advance() left it open.
+  void finish_step();
+  bool step_open() const noexcept { return kick_pending_; }
   // Attaches particles (slots) to wall w: from now on they move with it, without spin, whatever
   // the forces on them; attached_force(w) is the force the rest of the bed exerts on them (walls
   // and gravity left out: what a test measures as the specimen's). A wall holding attached
@@ -205,6 +216,7 @@ private:
   // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).
   std::vector<double> kick_v_, kick_omega_;
   bool kicks_valid_ = false;
+  bool kick_pending_ = false; // advance() left the step's closing half kick to the next
   void refresh_kicks();
   double time_ = 0.0;
   std::int64_t steps_ = 0;

@@ -1,6 +1,7 @@
 // The engine's part of a checkpoint: all state that later steps read, written raw so that a
 // resumed run continues with the same bits.
 #include <fmt/format.h>
+#include <stdexcept>
 
 #include "engine/world.hpp"
 
@@ -33,6 +34,7 @@ void load_motion(BinaryReader& in, WallMotion& m) {
 } // namespace
 
 void World::save(BinaryWriter& out) const {
+  if (kick_pending_) throw std::logic_error("World::save: the step is open (call finish_step())");
   const auto& p = particles;
   out.put_vector(p.x), out.put_vector(p.v), out.put_vector(p.omega);
   out.put_vector(p.force), out.put_vector(p.torque);
@@ -86,6 +88,7 @@ void World::save(BinaryWriter& out) const {
 }
 
 void World::load(BinaryReader& in) {
+  kick_pending_ = false; // a checkpoint holds a closed step
   auto& p = particles;
   in.get_vector(p.x), in.get_vector(p.v), in.get_vector(p.omega);
   in.get_vector(p.force), in.get_vector(p.torque);

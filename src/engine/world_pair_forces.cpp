@@ -1,6 +1,7 @@
 // The pairs' forces for the outputs (World::pair_forces): evaluated when an output is taken,
 // without changing the world, instead of stored at every step.
 #include <algorithm>
+#include <stdexcept>
 
 #include "engine/contact_geometry.hpp"
 #include "engine/world.hpp"
@@ -8,6 +9,8 @@
 namespace tamp::engine {
 
 World::PairForces World::pair_forces() const {
+  if (kick_pending_)
+    throw std::logic_error("World::pair_forces: the step is open (call finish_step())");
   const auto& p = particles;
   const auto& c = contacts_;
   const std::size_t np = c.size();

@@ -299,6 +299,7 @@ private:
   }
 
   void write_checkpoint(const fs::path& file) {
+    world_.finish_step();
     BinaryWriter out;
     out.put(kCheckpointMagic);
     out.put(kCheckpointVersion);
@@ -371,6 +372,7 @@ private:
   }
 
   void begin_stage() {
+    world_.finish_step(); // a stage starts from a closed step (its begin() may read velocities)
     const io::Stage& spec = model_.stages[stage_index_];
     stage_ = make_stage(spec);
     ctx_.stage_start = world_.time();
@@ -387,6 +389,7 @@ private:
   }
 
   void row() {
+    world_.finish_step(); // the measurements read the full step's velocities and pair forces
     last_ = analysis::measure(world_, die_, solid_);
     last_.kinetic_to_punch_work = punch_work_ > 0.0 ? last_.kinetic_energy / punch_work_ : 0.0;
     series_->write(last_, model_.stages[stage_index_].name);
@@ -431,6 +434,7 @@ private:
   }
 
   void snapshot() {
+    world_.finish_step();
     const std::string name = fmt::format("particles_{:04}.vtp", snapshot_index_++);
     io::write_particles_vtp((out_ / name).string(), world_.particles);
     pvd_.add(world_.time(), name);
@@ -447,7 +451,11 @@ private:
       const engine::Wall& upper = world_.walls[die_.upper];
       const engine::Wall& lower = world_.walls[die_.lower];
       while (!stage_->done(ctx_)) {
-        world_.step();
+        // The step's closing half kick waits for the next step's pass over the particles
+        // (World::advance()); rows, snapshots, checkpoints and the next stage close it first.
+        // The speed check therefore sees the step before's velocities: a runaway is reported
+        // one step later.
+        world_.advance();
         world_.check_stability(sim.max_overlap, sim.max_speed);
         // The work of the punches on the bed (force of the bed on each punch against its motion;
         // a punch moving away from a compressed bed takes energy back).
@@ -516,6 +524,7 @@ private:
   }
 
   void finish() {
+    world_.finish_step();
     summary_.wall_clock = wall_clock_before_ + session_seconds();
     summary_.particles = world_.particles.size();
     summary_.clumps = world_.bodies().size();

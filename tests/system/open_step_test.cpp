@@ -1,0 +1,100 @@
+// World::advance() leaves a step's closing half kick to the next step's pass over the particles
+// (engine/world.hpp): the same bits as step() after step(), whatever is read in between through
+// the World's own functions, and the readers that need the closed step refuse an open one.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+#include "core/binary_stream.hpp"
+#include "engine/world.hpp"
+#include "io/case_file.hpp"
+#include "support/die_setup.hpp"
+#include "support/same_bits.hpp"
+
+namespace tamp_tests::system_open_step_test {
+
+using namespace tamp;
+
+namespace {
+
+constexpr int kSteps = 12000;
+
+// small_die.toml with a velocity cap that the falling fill reaches.
+io::Model capped_die() {
+  const std::string text = test::replaced(test::test_data("small_die.toml"), "time_step = \"auto\"",
+                                          "time_step = \"auto\"\nvelocity_cap = \"0.05 m/s\"");
+  return io::parse_case(text, "small_die.toml", "");
+}
+
+::testing::AssertionResult same_state(const engine::World& a, const engine::World& b) {
+  const auto& p = a.particles;
+  const auto& q = b.particles;
+  if (p.size() != q.size()) return ::testing::AssertionFailure() << "particle counts differ";
+  auto same = [](const Vec3& u, const Vec3& w) {
+    return test::same_bits(u.x, w.x) && test::same_bits(u.y, w.y) && test::same_bits(u.z, w.z);
+  };
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] != q.id[i] || !same(p.x[i], q.x[i]) || !same(p.v[i], q.v[i]) ||
+        !same(p.omega[i], q.omega[i]) || !same(p.force[i], q.force[i]) ||
+        !same(p.torque[i], q.torque[i]))
+      return ::testing::AssertionFailure()
+             << "particle id " << p.id[i] << " (slot " << i << ") differs";
+  return ::testing::AssertionSuccess();
+}
+
+} // namespace
+
+TEST(OpenStep, AdvanceGivesTheBitsOfStepWithCapsAndRebuilds) {
+  const io::Model model = capped_die();
+  test::StageRunner r(model);
+  r.run(0); // the fill: the spheres start to fall
+  r.world.ensure_forces();
+  engine::World stepped = r.world, advanced = r.world;
+  std::size_t capped_stepped = 0, capped_advanced = 0;
+  for (int k = 1; k <= kSteps; ++k) {
+    stepped.step();
+    capped_stepped += stepped.capped_particles();
+    // Advancing from an open step closes it: its caps (and speed) are then the step before's.
+    const bool closes_one = advanced.step_open();
+    advanced.advance();
+    EXPECT_TRUE(advanced.step_open());
+    if (closes_one) capped_advanced += advanced.capped_particles();
+    if (k % 2000 == 0) {
+      // Read while open: the kinetic energy closes the step on copies of the velocities.
+      EXPECT_TRUE(test::same_bits(stepped.kinetic_energy(), advanced.kinetic_energy())) << k;
+      EXPECT_THROW((void)advanced.pair_forces(), std::logic_error);
+      BinaryWriter out;
+      EXPECT_THROW(advanced.save(out), std::logic_error);
+    }
+    if (k % 4000 == 0) { // closed now and then, as the outputs do, and advanced again
+      advanced.finish_step();
+      capped_advanced += advanced.capped_particles();
+      EXPECT_FALSE(advanced.step_open());
+      ASSERT_TRUE(same_state(stepped, advanced)) << "after step " << k;
+      EXPECT_EQ(stepped.capped_particles(), advanced.capped_particles());
+    }
+  }
+  EXPECT_GT(stepped.rebuilds(), 21); // the particles were re-ordered between the kicks
+  EXPECT_GT(capped_stepped, 100u);   // the cap acted on the fused pass
+  EXPECT_EQ(capped_advanced, capped_stepped);
+}
+
+TEST(OpenStep, AddingAParticleClosesTheStepFirst) {
+  const io::Model model = capped_die();
+  test::StageRunner r(model);
+  r.run(0);
+  r.world.ensure_forces();
+  engine::World stepped = r.world, advanced = r.world;
+  const double rho = model.materials[model.powder.material].elastic.density;
+  for (int k = 0; k < 200; ++k) stepped.step(), advanced.advance();
+  stepped.add_particle(100000, {0.0, 0.0, 0.035}, 0.5e-3, rho, model.powder.material);
+  advanced.add_particle(100000, {0.0, 0.0, 0.035}, 0.5e-3, rho, model.powder.material);
+  EXPECT_FALSE(advanced.step_open());
+  for (int k = 0; k < 200; ++k) stepped.step(), advanced.advance();
+  advanced.finish_step();
+  EXPECT_TRUE(same_state(stepped, advanced));
+}
+
+} // namespace tamp_tests::system_open_step_test
