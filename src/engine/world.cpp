@@ -675,19 +675,22 @@ void World::finish_step() {
   capped_ = capped;
 }
 
+void World::full_step_velocities(std::size_t i, Vec3& v, Vec3& omega) const {
+  v = particles.v[i], omega = particles.omega[i];
+  if (!kick_pending_) return;
+  std::size_t capped = 0; // (a copy: the step's count is finish_step()'s)
+  close_kick(v, omega, kick_v_[i], kick_omega_[i], particles.force[i], particles.torque[i],
+             settings_.velocity_cap, capped);
+}
+
 double World::kinetic_energy() const {
   const auto& p = particles;
   double clumps = 0.0;
   for (std::size_t b = 0; b < bodies_.size(); ++b) clumps += bodies_.kinetic_energy(b);
-  // An open step (advance()) is closed on a copy of each velocity, as finish_step() would.
-  const bool open = kick_pending_;
-  const double cap = settings_.velocity_cap;
   return clumps + deterministic_sum<double>(p.size(), [&](std::size_t i) {
            if (p.body[i] >= 0) return 0.0; // counted with its clump
-           Vec3 v = p.v[i], omega = p.omega[i];
-           std::size_t capped = 0;
-           if (open)
-             close_kick(v, omega, kick_v_[i], kick_omega_[i], p.force[i], p.torque[i], cap, capped);
+           Vec3 v, omega;
+           full_step_velocities(i, v, omega);
            return 0.5 * p.mass[i] * norm2(v) + 0.5 * p.inertia[i] * norm2(omega);
          });
 }
@@ -700,15 +703,19 @@ void World::check_stability(double max_overlap, double max_speed) const {
   std::string what;
   std::size_t culprit = 0;
   if (too_fast) {
+    // The velocities at the full step of the positions reported (an open step's closed on
+    // copies), as particles_failed.vtp holds them; the check itself saw the step before's.
     double worst = -1.0;
+    Vec3 v, omega, v_culprit;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double v2 = norm2(p.v[i]);
-      if (!(v2 <= worst)) worst = v2, culprit = i;
+      full_step_velocities(i, v, omega);
+      const double v2 = norm2(v);
+      if (!(v2 <= worst)) worst = v2, culprit = i, v_culprit = v;
       if (std::isnan(v2)) break;
     }
     what = fmt::format("particle {} moves at {:.3g} m/s (limit simulation.max_speed = {:g} m/s) at "
                        "x = ({:.4g}, {:.4g}, {:.4g}) m",
-                       p.id[culprit], std::sqrt(norm2(p.v[culprit])), max_speed, p.x[culprit].x,
+                       p.id[culprit], std::sqrt(norm2(v_culprit)), max_speed, p.x[culprit].x,
                        p.x[culprit].y, p.x[culprit].z);
   }
   double crit = 0.0;

@@ -129,6 +129,9 @@ public:
 
   std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
+  // Particle i's velocity and spin at the full step: as stored, or closed on copies while the
+  // step is open (advance()), as finish_step() will close it.
+  void full_step_velocities(std::size_t i, Vec3& v, Vec3& omega) const;
 
   // Throws RunError naming the particle or contact, the law, the time and a likely cause if the
   // last step made a particle faster than max_speed [m/s] (or NaN) or an overlap deeper than

@@ -182,6 +182,7 @@ public:
       run_stages();
     } catch (const RunError&) {
       // Keep what led to the failure for inspection: a snapshot and a checkpoint.
+      world_.finish_step();
       io::write_particles_vtp((out_ / "particles_failed.vtp").string(), world_.particles);
       write_checkpoint(out_ / "checkpoint_failed.bin");
       throw;

@@ -3,11 +3,15 @@
 // the World's own functions, and the readers that need the closed step refuse an open one.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "core/binary_stream.hpp"
+#include "core/diagnostics.hpp"
 #include "engine/world.hpp"
 #include "io/case_file.hpp"
 #include "support/die_setup.hpp"
@@ -95,6 +99,37 @@ TEST(OpenStep, AddingAParticleClosesTheStepFirst) {
   for (int k = 0; k < 200; ++k) stepped.step(), advanced.advance();
   advanced.finish_step();
   EXPECT_TRUE(same_state(stepped, advanced));
+}
+
+TEST(OpenStep, ASpeedFailureNamesTheSpeedOfTheStepItReports) {
+  // No cap: the fill falls past 5 cm/s. The check sees the step before's speeds (one step late);
+  // its message gives the speed at the full step of the time and positions it reports.
+  const io::Model model = io::parse_case(test::test_data("small_die.toml"), "small_die.toml", "");
+  test::StageRunner r(model);
+  r.run(0);
+  engine::World& world = r.world;
+  world.ensure_forces();
+  constexpr double kLimit = 0.05;
+  std::string what;
+  try {
+    for (int k = 0; k < 100000; ++k) {
+      world.advance();
+      world.check_stability(10.0, kLimit);
+    }
+  } catch (const RunError& e) {
+    what = e.what();
+  }
+  ASSERT_NE(what.find("simulation.max_speed"), std::string::npos) << what;
+  world.finish_step();
+  std::size_t fastest = 0;
+  for (std::size_t i = 0; i < world.particles.size(); ++i)
+    if (norm2(world.particles.v[i]) > norm2(world.particles.v[fastest])) fastest = i;
+  const double speed = std::sqrt(norm2(world.particles.v[fastest]));
+  EXPECT_GE(speed, kLimit);
+  EXPECT_NE(
+      what.find(fmt::format("particle {} moves at {:.3g} m/s", world.particles.id[fastest], speed)),
+      std::string::npos)
+      << what;
 }
 
 } // namespace tamp_tests::system_open_step_test
