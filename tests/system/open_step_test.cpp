@@ -9,6 +9,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "core/binary_stream.hpp"
 #include "core/diagnostics.hpp"
@@ -83,6 +84,36 @@ TEST(OpenStep, AdvanceGivesTheBitsOfStepWithCapsAndRebuilds) {
   EXPECT_GT(stepped.rebuilds(), 21); // the particles were re-ordered between the kicks
   EXPECT_GT(capped_stepped, 100u);   // the cap acted on the fused pass
   EXPECT_EQ(capped_advanced, capped_stepped);
+}
+
+TEST(OpenStep, OneAndTwoThreadsGiveTheSameBits) {
+  // 600 spheres: above the parallel loops' threshold (engine::kParallelMin), which the 400 of
+  // small_die.toml are not.
+  const std::string text = test::replaced(
+      test::replaced(test::test_data("small_die.toml"), "count = 400", "count = 600"),
+      "time_step = \"auto\"", "time_step = \"auto\"\nvelocity_cap = \"0.05 m/s\"");
+  const io::Model model = io::parse_case(text, "small_die.toml", "");
+  test::StageRunner r(model);
+  r.run(0);
+  r.world.ensure_forces();
+  ASSERT_GT(r.world.particles.size(), engine::kParallelMin);
+  engine::World one = r.world, two = r.world;
+  const int threads = omp_get_max_threads();
+  std::size_t capped_one = 0, capped_two = 0;
+  for (int k = 0; k < 3000; ++k) {
+    omp_set_num_threads(1);
+    one.advance();
+    capped_one += one.capped_particles();
+    omp_set_num_threads(2);
+    two.advance();
+    capped_two += two.capped_particles();
+  }
+  one.finish_step();
+  two.finish_step();
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(same_state(one, two));
+  EXPECT_GT(capped_one, 0u);
+  EXPECT_EQ(capped_one + one.capped_particles(), capped_two + two.capped_particles());
 }
 
 TEST(OpenStep, AddingAParticleClosesTheStepFirst) {
