@@ -577,34 +577,30 @@ void World::advance() {
   const bool check_drift =
       x_at_build_.size() == n && attached_slots_.empty() && bodies_.size() == 0;
   LargestDrifts drifts;
-  if (kick_pending_) {
-    // The last step's closing half kick and this step's opening one in one pass over the
-    // particles (the same operations in the same order as two passes): at 200k particles the
-    // passes stream every particle's state from memory, twice, each step.
-    double vmax2 = 0.0;
-    std::size_t capped = 0;
+  // An open step (kick_pending_) is closed in the same pass, particle by particle, before this
+  // step's opening half kick: the same operations in the same order as finish_step() and a pass
+  // of its own, one stream over the particles instead of two (at 200k particles the passes read
+  // every particle's state from memory).
+  const bool closing = kick_pending_;
+  double vmax2 = 0.0;
+  std::size_t capped = 0;
 #pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) \
     reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (closing) {
       const double v2 = close_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
                                    p.torque[i], cap, capped);
-      vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
-      p.v[i] += kick_v_[i] * p.force[i];
-      p.omega[i] += kick_omega_[i] * p.torque[i];
-      p.x[i] += dt * p.v[i];
-      if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
+      vmax2 = !(v2 <= vmax2) ? v2 : vmax2; // NaN compares false: a runaway is kept
     }
+    p.v[i] += kick_v_[i] * p.force[i];
+    p.omega[i] += kick_omega_[i] * p.torque[i];
+    p.x[i] += dt * p.v[i];
+    if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
+  }
+  if (closing) {
     max_speed2_ = vmax2;
     capped_ = capped;
     kick_pending_ = false;
-  } else {
-#pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-      p.v[i] += kick_v_[i] * p.force[i];
-      p.omega[i] += kick_omega_[i] * p.torque[i];
-      p.x[i] += dt * p.v[i];
-      if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
-    }
   }
   // Attached particles move with their wall instead (this step's velocity of the wall).
   for (const std::size_t i : attached_slots_) {
@@ -628,7 +624,7 @@ void World::advance() {
   drift_checked_ = check_drift;
   drifts_ = drifts;
   compute_forces();
-  refresh_kicks(); // a rebuild may have re-ordered the particles: kinetic_energy() reads them
+  refresh_kicks(); // a rebuild may have re-ordered the particles: an open step's readers need them
   // Attached particles and clumps take their velocities from their wall and body after the kick:
   // their steps close at once.
   kick_pending_ = true;
@@ -644,7 +640,6 @@ void World::finish_step() {
   double vmax2 = 0.0;
   const double cap = settings_.velocity_cap;
   std::size_t capped = 0;
-  refresh_kicks(); // a rebuild in compute_forces() may have re-ordered the particles
 #pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     const double v2 = close_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],

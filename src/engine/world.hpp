@@ -129,9 +129,6 @@ public:
 
   std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
-  // Particle i's velocity and spin at the full step: as stored, or closed on copies while the
-  // step is open (advance()), as finish_step() will close it.
-  void full_step_velocities(std::size_t i, Vec3& v, Vec3& omega) const;
 
   // Throws RunError naming the particle or contact, the law, the time and a likely cause if the
   // last step made a particle faster than max_speed [m/s] (or NaN) or an overlap deeper than
@@ -219,7 +216,12 @@ private:
   // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).
   std::vector<double> kick_v_, kick_omega_;
   bool kicks_valid_ = false;
-  bool kick_pending_ = false; // advance() left the step's closing half kick to the next
+  // advance() left the step's closing half kick to the next. While it is set, the kick factors
+  // are valid (advance() refreshes them after its forces; every mutator closes the step first).
+  bool kick_pending_ = false;
+  // Particle i's velocity and spin at the full step: as stored, or closed on copies while the
+  // step is open, as finish_step() will close it (the kinetic energy, the speed failure).
+  void full_step_velocities(std::size_t i, Vec3& v, Vec3& omega) const;
   void refresh_kicks();
   double time_ = 0.0;
   std::int64_t steps_ = 0;
