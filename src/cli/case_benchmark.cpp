@@ -36,6 +36,7 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     double contact_steps = 0.0, pair_contact_steps = 0.0;
     world.time_stages(true);
     const std::int64_t rebuilds_before = world.rebuilds();
+    const std::int64_t searches_before = world.cell_searches();
     const auto t0 = std::chrono::steady_clock::now();
     while (!stage->done(ctx)) {
       world.advance(); // as run_stages() steps
@@ -52,6 +53,7 @@ CaseBenchResult run_case_benchmark(const std::string& case_file,
     world.finish_step();
     t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     t.rebuilds = static_cast<long>(world.rebuilds() - rebuilds_before);
+    t.cell_searches = static_cast<long>(world.cell_searches() - searches_before);
     if (spec.name == "press" || spec.name == "hold")
       ctx.loaded_compact_radius = analysis::compact_radius(world.particles);
     const double particle_steps =

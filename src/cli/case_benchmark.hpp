@@ -11,7 +11,8 @@ namespace tamp::cli {
 struct StageTiming {
   std::string name;
   long steps = 0;
-  long rebuilds = 0; // neighbour-list builds
+  long rebuilds = 0;      // neighbour-list builds
+  long cell_searches = 0; // of them, those that searched the cells (engine/two_skin_search.hpp)
   double seconds = 0.0;
   double particle_steps_per_second = 0.0;
   double mean_contacts = 0.0; // touching particle pairs plus wall contacts, per step

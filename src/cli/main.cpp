@@ -240,12 +240,14 @@ int main(int argc, char** argv) {
                  static_cast<double>(r.peak_bytes) / static_cast<double>(r.particles));
       for (const auto& t : r.stages)
         fmt::print("RESULT code=tamp case={} stage={} N={} threads={} steps={} rebuilds={} "
-                   "seconds={:.6g} psps={:.6g} contacts={:.6g} ns_per_contact_step={:.6g} "
+                   "cell_searches={} seconds={:.6g} psps={:.6g} contacts={:.6g} "
+                   "ns_per_contact_step={:.6g} "
                    "peak_bytes={} pair_ns_per_contact_step={:.6g} "
                    "touching_ns_per_contact_step={:.6g}\n",
                    bench_case, t.name, r.particles, bench_opts.threads, t.steps, t.rebuilds,
-                   t.seconds, t.particle_steps_per_second, t.mean_contacts, t.ns_per_contact_step,
-                   r.peak_bytes, t.pair_ns_per_contact_step, t.touching_ns_per_contact_step);
+                   t.cell_searches, t.seconds, t.particle_steps_per_second, t.mean_contacts,
+                   t.ns_per_contact_step, r.peak_bytes, t.pair_ns_per_contact_step,
+                   t.touching_ns_per_contact_step);
       return 0;
     }
     if (*bench) {
@@ -274,11 +276,12 @@ int main(int argc, char** argv) {
       fmt::print(
           "RESULT code=tamp N={} threads={} steps={} seconds={:.6g} psps={:.6g} Fpunch_N={:.8g} "
           "contacts={} zpunch={:.8g} ns_per_contact_step={:.6g} peak_bytes={} pairs={} "
-          "rebuilds={} pair_ns_per_contact_step={:.6g} neighbour_s={:.6g} pair_s={:.6g} "
+          "rebuilds={} cell_searches={} pair_ns_per_contact_step={:.6g} neighbour_s={:.6g} "
+          "pair_s={:.6g} "
           "wall_s={:.6g} scan_s={:.6g} touching_ns_per_contact_step={:.6g}\n",
           r.particles, bench_opts.threads, bench_opts.timed_steps, r.seconds,
           r.particle_steps_per_second, r.punch_force, r.contacts, r.punch_z, r.ns_per_contact_step,
-          r.peak_bytes, r.candidate_pairs, r.rebuilds, r.pair_ns_per_contact_step,
+          r.peak_bytes, r.candidate_pairs, r.rebuilds, r.cell_searches, r.pair_ns_per_contact_step,
           r.neighbour_seconds, r.pair_seconds, r.wall_seconds, r.candidate_scan_seconds,
           r.touching_ns_per_contact_step);
       return 0;

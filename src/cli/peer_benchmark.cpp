@@ -175,6 +175,7 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   world.walls[ip].set_motion(down, world.time());
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t rebuilds_before = world.rebuilds();
+  const std::int64_t searches_before = world.cell_searches();
   double contact_steps = 0.0, pair_contact_steps = 0.0;
   world.time_stages(true);
   for (long s = 0; s < o.timed_steps; ++s) {
@@ -197,6 +198,7 @@ BenchResult run_peer_benchmark(const BenchOptions& o) {
   r.contacts = world.touching_pairs();
   r.candidate_pairs = world.contacts().size();
   r.rebuilds = world.rebuilds() - rebuilds_before;
+  r.cell_searches = world.cell_searches() - searches_before;
   r.punch_z = world.walls[ip].point.z;
   r.ns_per_contact_step = 1e9 * secs / contact_steps;
   r.pair_ns_per_contact_step = 1e9 * stages.pairs / pair_contact_steps;

@@ -27,6 +27,7 @@ struct BenchResult {
   std::size_t contacts = 0;        // particle-particle contacts at the last step
   std::size_t candidate_pairs = 0; // in the neighbour list at the last step
   std::int64_t rebuilds = 0;       // neighbour-list builds in the timed steps
+  std::int64_t cell_searches = 0;  // of them, those that searched the cells
   double punch_z = 0.0;
   double ns_per_contact_step = 0.0; // timed seconds per (particle pair + wall) contact and step
   // The pair stage alone (kinematics of every candidate pair, the law, the sums per particle)

@@ -10,15 +10,6 @@
 
 namespace tamp::engine {
 
-namespace {
-
-[[gnu::always_inline]] inline bool near(const Vec3& a, const Vec3& b, double reach,
-                                        const PeriodicXY& periodic) {
-  return norm2(periodic.image(b - a)) < reach * reach;
-}
-
-} // namespace
-
 std::vector<PairIndex> find_pairs_brute_force(const std::vector<Vec3>& x,
                                               const std::vector<double>& r, double skin,
                                               const PeriodicXY& periodic) {
@@ -26,7 +17,7 @@ std::vector<PairIndex> find_pairs_brute_force(const std::vector<Vec3>& x,
   const auto n = static_cast<std::uint32_t>(x.size());
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j)
-      if (near(x[i], x[j], r[i] + r[j] + skin, periodic)) out.push_back({i, j});
+      if (centres_within(x[i], x[j], r[i] + r[j] + skin, periodic)) out.push_back({i, j});
   return out;
 }
 
@@ -203,13 +194,14 @@ void CellSearch::find(const std::vector<Vec3>& x, const std::vector<double>& r, 
           if (level == own) {
             for (std::uint32_t k = first; k < last; ++k) {
               const std::uint32_t j = g.members[k];
-              if (j > i && near(x[i], x[j], r[i] + r[j] + skin, periodic)) js.push_back(j);
+              if (j > i && centres_within(x[i], x[j], r[i] + r[j] + skin, periodic))
+                js.push_back(j);
             }
             return;
           }
           for (std::uint32_t k = first; k < last; ++k) {
             const std::uint32_t j = g.members[k];
-            if (!near(x[i], x[j], r[i] + r[j] + skin, periodic)) continue;
+            if (!centres_within(x[i], x[j], r[i] + r[j] + skin, periodic)) continue;
             if (j > i)
               js.push_back(j);
             else

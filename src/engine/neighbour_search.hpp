@@ -42,6 +42,14 @@ struct PeriodicXY {
   }
 };
 
+// Whether the centres at a and b are closer than `reach` (the nearest image): the one test of
+// every search here, so that each gives the same pairs to the bit. (Symmetric to the bit: b - a is
+// a - b negated, and its square the same.)
+[[gnu::always_inline]] inline bool centres_within(const Vec3& a, const Vec3& b, double reach,
+                                                  const PeriodicXY& periodic) {
+  return norm2(periodic.image(b - a)) < reach * reach;
+}
+
 // Linked cells over the particles' bounding box (in x and y the box, when periodic: positions must
 // be wrapped into it). For a wide size distribution, one grid per size level: the particles whose
 // radii lie within a factor kLevelRatio of each other share a grid whose cells are as large as

@@ -13,6 +13,7 @@
 #include "engine/particle_store.hpp"
 #include "engine/rigid_bodies.hpp"
 #include "engine/stage_clock.hpp"
+#include "engine/two_skin_search.hpp"
 #include "engine/wall.hpp"
 #include "engine/wall_contacts.hpp"
 #include "powder/clump.hpp"
@@ -87,6 +88,11 @@ public:
   double dt() const noexcept { return settings_.dt; }
   std::int64_t steps() const noexcept { return steps_; }
   std::int64_t rebuilds() const noexcept { return rebuilds_; }
+  // Of the builds, those that searched the cells (the others filtered the outer list:
+  // engine/two_skin_search.hpp).
+  std::int64_t cell_searches() const noexcept {
+    return static_cast<std::int64_t>(search_.searches());
+  }
   const EngineSettings& settings() const noexcept { return settings_; }
   const ContactStore& contacts() const noexcept { return contacts_; }
   // The force on j and the normal force of every candidate pair (zero for the open ones) in the
@@ -191,7 +197,7 @@ private:
   std::vector<int> model_of_pair_; // n_materials^2, symmetric
   std::size_t state_words_;        // doubles per history slot: the largest State of the laws
   ContactStore contacts_;
-  CellSearch search_; // its cells and lists are kept for the next build
+  TwoSkinSearch search_; // its outer list, cells and lists are kept for the next build
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec3> x_at_build_;
   std::vector<std::size_t> attached_slots_; // slots of the attached particles (none: no cost)

@@ -102,14 +102,17 @@ small = bad_dir.parent / "small_die.toml"
 r = run("bench", "--case", str(small), "--set", "powder.count=150", "--set",
         "process[2].target_pressure=\"0.05 MPa\"", "--set", "process[3].duration=\"0.2 ms\"")
 checked += 1
-# (steps, particle-steps/s, contacts, neighbour-list builds) of each stage
-stages = {m.group(1): (int(m.group(2)), float(m.group(4)), float(m.group(5)), int(m.group(3)))
-          for m in re.finditer(r"stage=(\w+) N=150 threads=1 steps=(\d+) rebuilds=(\d+) seconds=\S+ "
-                               r"psps=(\S+) contacts=(\S+)", r.stdout)}
+# (steps, particle-steps/s, contacts, neighbour-list builds, cell searches) of each stage
+stages = {m.group(1): (int(m.group(2)), float(m.group(5)), float(m.group(6)), int(m.group(3)),
+                       int(m.group(4)))
+          for m in re.finditer(r"stage=(\w+) N=150 threads=1 steps=(\d+) rebuilds=(\d+) "
+                               r"cell_searches=(\d+) seconds=\S+ psps=(\S+) contacts=(\S+)",
+                               r.stdout)}
 if r.returncode != 0 or set(stages) != {"fill", "settle", "press", "hold", "release"} or \
         any(stages[s][0] <= 0 or stages[s][1] <= 0 or stages[s][2] <= 0
             for s in ("settle", "press", "hold")) or \
-        sum(stages[s][3] for s in stages) <= 0 or stages["press"][3] > stages["press"][0]:
+        sum(stages[s][3] for s in stages) <= 0 or stages["press"][3] > stages["press"][0] or \
+        any(stages[s][4] > stages[s][3] for s in stages):
     failures.append(f"bench of a small case: exit {r.returncode}, stages {stages}, "
                     f"stderr {r.stderr.strip()}")
 
