@@ -7,6 +7,7 @@
 
 #include "core/rng.hpp"
 #include "engine/neighbour_search.hpp"
+#include "support/random_cloud.hpp"
 
 namespace tamp_tests::unit_neighbour_search_test {
 
@@ -14,20 +15,8 @@ using namespace tamp;
 
 namespace {
 
-struct Cloud {
-  std::vector<Vec3> x;
-  std::vector<double> r;
-};
-
-Cloud random_cloud(std::size_t n, double size_ratio, std::uint64_t seed, double box) {
-  Rng rng(seed);
-  Cloud c;
-  for (std::size_t i = 0; i < n; ++i) {
-    c.x.push_back({rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)});
-    c.r.push_back(1e-4 * (1.0 + (size_ratio - 1.0) * rng.uniform()));
-  }
-  return c;
-}
+using test::Cloud;
+using test::random_cloud;
 
 // Seed 002's PSD 10 by number (a tenth of the mass in each of its ten classes, so 81 % of the
 // spheres in the smallest), at about its die's number density: the larger levels hold fewer

@@ -5,6 +5,7 @@
 
 #include "core/rng.hpp"
 #include "engine/two_skin_search.hpp"
+#include "support/random_cloud.hpp"
 
 namespace tamp_tests::unit_two_skin_search_test {
 
@@ -13,20 +14,8 @@ using engine::TwoSkinSearch;
 
 namespace {
 
-struct Cloud {
-  std::vector<Vec3> x;
-  std::vector<double> r;
-};
-
-Cloud random_cloud(std::size_t n, double size_ratio, std::uint64_t seed, double box) {
-  Rng rng(seed);
-  Cloud c;
-  for (std::size_t i = 0; i < n; ++i) {
-    c.x.push_back({rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)});
-    c.r.push_back(1e-4 * (1.0 + (size_ratio - 1.0) * rng.uniform()));
-  }
-  return c;
-}
+using test::Cloud;
+using test::random_cloud;
 
 Vec3 random_step(Rng& rng, double length) {
   const Vec3 d{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
