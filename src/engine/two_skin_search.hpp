@@ -26,8 +26,9 @@ namespace tamp::engine {
 
 class TwoSkinSearch {
 public:
-  // The outer skin, in skins. Measured on seed 002's PSD 10 and the reference benchmark
-  // (docs/performance.md, "Two skins"):
+  // The outer skin, in skins (docs/performance.md, "Two skins for the lists"): in the press of
+  // seed 002's PSD 10, 2 skins left 193 searches of 625 builds, 3 skins 112, 4 skins 80; the
+  // outer list costs memory (at 200k, 1.4 times the pairs with 3 skins).
   static constexpr double kOuterSkins = 3.0;
   // A mover costs a test against every particle; a search of the cells costs about as much as a
   // few hundred of them. Past this many the cells are searched again.
