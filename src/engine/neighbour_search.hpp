@@ -25,6 +25,7 @@ struct PairIndex {
 // distances are those of the nearest image.
 struct PeriodicXY {
   double x0 = 0.0, y0 = 0.0, lx = 0.0, ly = 0.0; // [m]
+  friend bool operator==(const PeriodicXY&, const PeriodicXY&) = default;
   bool on() const noexcept { return lx > 0.0; }
   // The shortest of d's images (d a difference of positions).
   Vec3 image(Vec3 d) const noexcept {

@@ -19,9 +19,7 @@ void TwoSkinSearch::search_cells(const std::vector<Vec3>& x, const std::vector<d
 bool TwoSkinSearch::outer_list_holds(const std::vector<Vec3>& x, const std::vector<double>& r,
                                      double skin, const PeriodicXY& periodic) {
   const std::size_t n = x.size();
-  if (n != x_outer_.size() || skin != skin_ || periodic.x0 != periodic_.x0 ||
-      periodic.y0 != periodic_.y0 || periodic.lx != periodic_.lx || periodic.ly != periodic_.ly ||
-      r != r_outer_)
+  if (n != x_outer_.size() || skin != skin_ || !(periodic == periodic_) || r != r_outer_)
     return false;
   // Half the skins' difference, less 0.2 % of it: a margin far beyond the round-off of the
   // distances (1e-16 of a position against 1e-3 of a skin).

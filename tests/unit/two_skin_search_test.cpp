@@ -117,6 +117,11 @@ TEST(TwoSkinSearch, ItSearchesTheCellsWhenTheOuterListMayNotHold) {
   std::swap(c.x[10], c.x[900]);
   expect_oracle("two particles swapped", 2.0 * kSkin);
   EXPECT_EQ(search.filters(), 1u);
+  // The same positions in a periodic box: pairs across its sides that the open box has not.
+  const engine::PeriodicXY box{0.0, 0.0, 3e-3, 3e-3};
+  search.find(c.x, c.r, 2.0 * kSkin, box, out);
+  EXPECT_EQ(out, engine::find_pairs_brute_force(c.x, c.r, 2.0 * kSkin, box)) << "a periodic box";
+  EXPECT_EQ(search.searches(), 6u);
 }
 
 // In a periodic box, particles crossing the sides are wrapped: they are movers (they moved by a
