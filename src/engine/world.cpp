@@ -4,10 +4,12 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <omp.h>
 
 #include "core/diagnostics.hpp"
 #include "engine/contact_geometry.hpp"
 #include "engine/deterministic_sum.hpp"
+#include "engine/integration_pass.hpp"
 
 namespace tamp::engine {
 
@@ -542,23 +544,6 @@ void World::refresh_kicks() {
   kicks_valid_ = true;
 }
 
-namespace {
-// The closing half kick of a particle (v += dt/2 F / m, omega += dt/2 T / I) and the velocity
-// cap; returns |v|^2 before the cap (NaN for a runaway). The one place both integration passes
-// take it from, so the fused pass gives the same bits as the two passes.
-inline double close_kick(Vec3& v, Vec3& omega, double kick_v, double kick_omega, const Vec3& force,
-                         const Vec3& torque, double cap, std::size_t& capped) {
-  v += kick_v * force;
-  omega += kick_omega * torque;
-  const double v2 = norm2(v);
-  if (cap > 0.0 && v2 > cap * cap) {
-    v *= cap / std::sqrt(v2);
-    ++capped;
-  }
-  return v2;
-}
-} // namespace
-
 void World::step() {
   advance();
   finish_step();
@@ -570,7 +555,6 @@ void World::advance() {
   const std::size_t n = p.size();
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
-  const double cap = settings_.velocity_cap;
   refresh_kicks();
   // The drift measures each displacement since the last build as it moves the particle (one pass
   // over the positions, not two), where no particle moves after it: drifts_since_build().
@@ -580,22 +564,30 @@ void World::advance() {
   // An open step (kick_pending_) is closed in the same pass, particle by particle, before this
   // step's opening half kick: the same operations in the same order as finish_step() and a pass
   // of its own, one stream over the particles instead of two (at 200k particles the passes read
-  // every particle's state from memory).
+  // every particle's state from memory). Eight particles at a time where the processor can
+  // (engine/integration_pass.hpp).
   const bool closing = kick_pending_;
+  const IntegrationArrays arrays{p.x.data(),         p.v.data(),
+                                 p.omega.data(),     p.force.data(),
+                                 p.torque.data(),    kick_v_.data(),
+                                 kick_omega_.data(), check_drift ? x_at_build_.data() : nullptr};
+  const IntegrationStep how{dt, settings_.velocity_cap, closing};
   double vmax2 = 0.0;
   std::size_t capped = 0;
-#pragma omp parallel for schedule(static) reduction(largest_drifts : drifts) \
-    reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (closing) {
-      const double v2 = close_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
-                                   p.torque[i], cap, capped);
-      vmax2 = !(v2 <= vmax2) ? v2 : vmax2; // NaN compares false: a runaway is kept
-    }
-    p.v[i] += kick_v_[i] * p.force[i];
-    p.omega[i] += kick_omega_[i] * p.torque[i];
-    p.x[i] += dt * p.v[i];
-    if (check_drift) drifts.add(norm2(p.x[i] - x_at_build_[i]));
+#pragma omp parallel reduction(largest_drifts : drifts) reduction(max : vmax2) \
+    reduction(+ : capped) if (n >= kParallelMin)
+  {
+    // Each thread a range of whole eights (integration_pass.hpp takes eight at a time).
+    const std::size_t eights = (n + 7) / 8;
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = std::min(n, eights * t / threads * 8);
+    const std::size_t end = std::min(n, eights * (t + 1) / threads * 8);
+    IntegrationTotals mine;
+    integrate_particles(arrays, how, begin, end, mine);
+    drifts.merge(mine.drifts);
+    vmax2 = fold_speed2(vmax2, mine.largest_v2);
+    capped += mine.capped;
   }
   if (closing) {
     max_speed2_ = vmax2;
@@ -642,8 +634,8 @@ void World::finish_step() {
   std::size_t capped = 0;
 #pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(+ : capped) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const double v2 = close_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
-                                 p.torque[i], cap, capped);
+    const double v2 = close_half_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
+                                      p.torque[i], cap, capped);
     vmax2 = !(v2 <= vmax2) ? v2 : vmax2; // NaN compares false: a runaway is kept
   }
   for (const std::size_t i : attached_slots_) {
@@ -674,8 +666,8 @@ void World::full_step_velocities(std::size_t i, Vec3& v, Vec3& omega) const {
   v = particles.v[i], omega = particles.omega[i];
   if (!kick_pending_) return;
   std::size_t capped = 0; // (a copy: the step's count is finish_step()'s)
-  close_kick(v, omega, kick_v_[i], kick_omega_[i], particles.force[i], particles.torque[i],
-             settings_.velocity_cap, capped);
+  close_half_kick(v, omega, kick_v_[i], kick_omega_[i], particles.force[i], particles.torque[i],
+                  settings_.velocity_cap, capped);
 }
 
 double World::kinetic_energy() const {

@@ -11,6 +11,7 @@
 #include "core/rng.hpp"
 #include "engine/normal_batch.hpp"
 #include "support/same_bits.hpp"
+#include "support/vector_state.hpp"
 
 namespace tamp_tests::unit_normal_batch_test {
 
@@ -20,6 +21,7 @@ using contact::Luding;
 using contact::SoEquilibrium;
 using contact::Tabulated;
 using test::same_bits;
+using test::upper_vector_state_clean;
 
 namespace {
 
@@ -119,6 +121,7 @@ void check_luding(const Luding::Params& p, std::uint64_t seed) {
     b.history[0][q] = s.delta_max;
   });
   engine::evaluate_luding_normal_batch(p, b);
+  EXPECT_TRUE(upper_vector_state_clean());
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
     SpringInputs in;
@@ -187,6 +190,7 @@ void check_tabulated(const Tabulated::Params& p, std::uint64_t seed) {
     b.history[0][q] = s.h_max, b.history[1][q] = s.f0, b.history[2][q] = s.a0;
   }
   engine::evaluate_tabulated_normal_batch(p, b);
+  EXPECT_TRUE(upper_vector_state_clean());
   int branches[5] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
     SpringInputs in;
@@ -252,6 +256,7 @@ void check_eepa(const Eepa::Params& p, std::uint64_t seed) {
     b.history[0][q] = s.delta_max, b.history[1][q] = s.delta_p, b.history[2][q] = s.k_adh;
   });
   engine::evaluate_eepa_hertzian_normal_batch(p, b);
+  EXPECT_TRUE(upper_vector_state_clean());
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
     SpringInputs in;
@@ -313,6 +318,7 @@ void check_so_equilibrium(const SoEquilibrium::Params& p, std::uint64_t seed) {
     b.history[0][q] = s.h_eq, b.history[1][q] = s.fused;
   });
   engine::evaluate_so_equilibrium_normal_batch(p, 1e-6, b);
+  EXPECT_TRUE(upper_vector_state_clean());
   int branches[4] = {};
   for (std::size_t q = 0; q < b.size; ++q) {
     SpringInputs in;

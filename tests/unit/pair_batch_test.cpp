@@ -10,12 +10,14 @@
 #include "core/rng.hpp"
 #include "engine/pair_batch.hpp"
 #include "support/same_bits.hpp"
+#include "support/vector_state.hpp"
 
 namespace tamp_tests::unit_pair_batch_test {
 
 using namespace tamp;
 using contact::HertzMindlin;
 using test::same_bits;
+using test::upper_vector_state_clean;
 
 namespace {
 
@@ -104,6 +106,7 @@ void check_batch(const HertzMindlin::Params& p, std::uint64_t seed) {
   }
   for (std::size_t q = b.lanes(); q < engine::PairBatch::kCapacity; ++q) b.fx[q] = 123.0;
   engine::evaluate_hertz_mindlin_batch(p, dt, b);
+  EXPECT_TRUE(upper_vector_state_clean());
   for (std::size_t q = b.lanes(); q < engine::PairBatch::kCapacity; ++q)
     EXPECT_EQ(b.fx[q], 123.0) << "lane " << q << " is past the last vector: not written";
   int sliding = 0;
@@ -193,6 +196,7 @@ TEST(PairBatch, RollingTorquesGiveRollingTorquesBits) {
     b.ri[q] = ei.r, b.rj[q] = ej.r, b.inertia_i[q] = ei.inertia, b.inertia_j[q] = ej.inertia;
   }
   engine::add_rolling_torques_batch(mu_r, dt, b);
+  EXPECT_TRUE(upper_vector_state_clean());
   for (std::size_t q = 0; q < b.size; ++q) {
     const Vec3 ti = ends_i[q].t + contact::rolling_torque(mu_r, fns[q], ends_i[q].r, ends_i[q].w,
                                                           ends_i[q].inertia, dt);

@@ -10,11 +10,13 @@
 #include <vector>
 
 #include "engine/pair_selection.hpp"
+#include "support/vector_state.hpp"
 
 namespace tamp_tests::unit_pair_selection_test {
 
 using namespace tamp;
 using namespace tamp::engine;
+using test::upper_vector_state_clean;
 
 namespace {
 
@@ -71,6 +73,7 @@ TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
           PairSelection a, b;
           select_touching_one_by_one(s.c, s.p, begin, begin + length, holds_apart, none, ba, sa, a);
           select_touching_by_eight(s.c, s.p, begin, begin + length, holds_apart, bb, sb, b);
+          EXPECT_TRUE(upper_vector_state_clean());
           expect_same(a, ba, sa, b, bb, sb);
           selected += a.touching, opened += a.opened;
           for (std::size_t q = 0; q < a.touching; ++q) nan += std::isnan(ba.dy[q]) ? 1 : 0;
