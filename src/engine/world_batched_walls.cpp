@@ -1,9 +1,10 @@
 // The fast path of one wall's forces, for a wall whose particles all meet it with one law that
-// holds nothing beyond contact: each run of 64 of its entries finds which touch (scalar: the gap
-// and the sphere-wall kinematics, engine/contact_geometry.hpp), evaluates the law's normal part
-// contact by contact, then the tangential springs and the rolling torques of the whole run in
-// the batch kernels (engine/pair_batch.hpp). The results are World::compute_wall_forces' scalar
-// loop's, bit for bit: the same operations in the same order, and each particle meets a wall once.
+// holds nothing beyond contact: each run of 64 of its entries finds which touch and their
+// sphere-wall kinematics (engine/wall_selection.hpp: eight at a time where it can), evaluates the
+// law's normal part contact by contact, then the tangential springs and the rolling torques of the
+// whole run in the batch kernels (engine/pair_batch.hpp). The results are
+// World::compute_wall_forces' scalar loop's, bit for bit: the same operations in the same order,
+// and each particle meets a wall once.
 #include <algorithm>
 #include <cstddef>
 #include <new>
@@ -15,6 +16,7 @@
 #include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
+#include "engine/wall_selection.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
@@ -83,28 +85,13 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
 #pragma omp for schedule(static)
     for (std::size_t run = 0; run < runs; ++run) {
       const std::size_t end = std::min(count, (run + 1) * PairBatch::kCapacity);
-      std::size_t n = 0;
-      for (std::size_t e = run * PairBatch::kCapacity; e < end; ++e) {
-        const std::size_t i = wc.particle[e];
-        const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
-        if (!g.touching) {
-          if (wc.touching[e]) wc.open(e);
-          continue;
-        }
-        // The particle is body i, the wall body j (R = infinity, m = infinity).
-        const SphereWall s = sphere_wall(g, v_wall, p.radius[i], p.v[i], p.omega[i], p.mass[i], dt);
-        worst = std::max(worst, g.overlap / s.kin.r_eff);
-        entry[n] = static_cast<std::uint32_t>(e);
-        b.overlap[n] = s.kin.overlap, b.overlap_rate[n] = s.kin.overlap_rate;
-        b.nx[n] = s.kin.normal.x, b.ny[n] = s.kin.normal.y, b.nz[n] = s.kin.normal.z;
-        b.vtx[n] = s.kin.v_tangential.x, b.vty[n] = s.kin.v_tangential.y;
-        b.vtz[n] = s.kin.v_tangential.z;
-        b.r_eff[n] = s.kin.r_eff, b.m_eff[n] = s.kin.m_eff;
-        b.aix[n] = s.arm_i.x, b.aiy[n] = s.arm_i.y, b.aiz[n] = s.arm_i.z;
-        b.ri[n] = p.radius[i], b.inertia_i[n] = p.inertia[i];
-        b.wix[n] = p.omega[i].x, b.wiy[n] = p.omega[i].y, b.wiz[n] = p.omega[i].z;
-        ++n;
-      }
+      WallSelection selected;
+      selected.worst = worst;
+      select_wall_touching(wall, wc, p, v_wall, run * PairBatch::kCapacity, end, b, entry,
+                           selected);
+      for (std::size_t o = 0; o < selected.opened; ++o) wc.open(selected.opened_entry[o]);
+      worst = selected.worst;
+      const std::size_t n = selected.touching;
       b.size = n;
       for_law_alternative(model.law, [&](auto law) {
         evaluate_wall_law<decltype(law)::value>(model, b, entry, wc, dt, stiffness);
