@@ -68,6 +68,15 @@ struct PairBatch {
   alignas(64) double history[kHistoryValues][kCapacity]{};
 };
 
+// The calling thread's batch, zeroed once and then reused by the batched pair and wall paths:
+// what earlier batches leave in it is what the lanes past `size` may hold anyway (above).
+// Zeroing a fresh one on the stack at each call (four times a step in a die) was 1 % of a wide
+// size distribution's run.
+inline PairBatch& this_threads_batch() noexcept {
+  thread_local PairBatch batch;
+  return batch;
+}
+
 // Hertz-Mindlin for contacts 0 .. batch.size-1 (each with |d| <= R_i + R_j) at time step dt,
 // without rolling friction (add_rolling_torques_batch adds it).
 void evaluate_hertz_mindlin_batch(const contact::HertzMindlin::Params& params, double dt,

@@ -239,7 +239,7 @@ void World::compute_pair_forces_batched() {
         p.force[i] = p.mass[i] * g;
         p.torque[i] = {};
       }
-    PairBatch batch; // per thread, on its stack
+    PairBatch& batch = this_threads_batch();
     std::uint32_t slot[PairBatch::kCapacity];
     std::uint8_t opened[PairBatch::kCapacity] = {};
     const std::size_t first_batch = thread_first_batch_[t], end_batch = thread_first_batch_[t + 1];

@@ -79,7 +79,7 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
   double worst = 0.0;
 #pragma omp parallel reduction(max : worst) if (count >= kParallelMin)
   {
-    PairBatch b; // per thread, on its stack
+    PairBatch& b = this_threads_batch();
     std::uint32_t entry[PairBatch::kCapacity];
     double stiffness[PairBatch::kCapacity];
 #pragma omp for schedule(static)
