@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <immintrin.h>
 
+#include "engine/avx512.hpp"
+
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -140,14 +142,9 @@ void integrate_particles_one_by_one(const IntegrationArrays& a, const Integratio
   integrate_particles_one_by_one(a, s, i, end, out);
 }
 
-bool avx512_integration_available() noexcept {
-  static const bool available = __builtin_cpu_supports("avx512f");
-  return available;
-}
-
 void integrate_particles(const IntegrationArrays& a, const IntegrationStep& s, std::size_t begin,
                          std::size_t end, IntegrationTotals& out) noexcept {
-  if (avx512_integration_available())
+  if (avx512_available())
     integrate_particles_by_eight(a, s, begin, end, out);
   else
     integrate_particles_one_by_one(a, s, begin, end, out);

@@ -64,13 +64,12 @@ void integrate_particles(const IntegrationArrays& a, const IntegrationStep& s, s
                          std::size_t end, IntegrationTotals& out) noexcept;
 
 // The two ways of it, for the tests: one particle at a time, and eight at a time (only where
-// avx512_integration_available()).
+// avx512_available(), engine/avx512.hpp).
 void integrate_particles_one_by_one(const IntegrationArrays& a, const IntegrationStep& s,
                                     std::size_t begin, std::size_t end,
                                     IntegrationTotals& out) noexcept;
 void integrate_particles_by_eight(const IntegrationArrays& a, const IntegrationStep& s,
                                   std::size_t begin, std::size_t end,
                                   IntegrationTotals& out) noexcept;
-bool avx512_integration_available() noexcept;
 
 } // namespace tamp::engine

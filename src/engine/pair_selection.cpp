@@ -1,5 +1,7 @@
 #include "engine/pair_selection.hpp"
 
+#include "engine/avx512.hpp"
+
 #include <cstring>
 #include <immintrin.h>
 
@@ -136,15 +138,10 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
   out.opened = opened;
 }
 
-bool avx512_scan_available() noexcept {
-  static const bool available = __builtin_cpu_supports("avx512f");
-  return available;
-}
-
 void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
                      std::size_t end, bool holds_apart, const PeriodicXY& periodic,
                      PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
-  if (!periodic.on() && avx512_scan_available())
+  if (!periodic.on() && avx512_available())
     select_touching_by_eight(c, p, begin, end, holds_apart, batch, slot, out);
   else
     select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);

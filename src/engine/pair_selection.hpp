@@ -34,13 +34,12 @@ void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t 
                      PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
 
 // The two ways of it, for the tests: one candidate at a time (any box), and eight at a time (no
-// periodic box; only where avx512_scan_available()).
+// periodic box; only where avx512_available(), engine/avx512.hpp).
 void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin,
                                 std::size_t end, bool holds_apart, const PeriodicXY& periodic,
                                 PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
 void select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
                               std::size_t end, bool holds_apart, PairBatch& batch,
                               std::uint32_t* slot, PairSelection& out) noexcept;
-bool avx512_scan_available() noexcept;
 
 } // namespace tamp::engine

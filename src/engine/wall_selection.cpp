@@ -4,6 +4,7 @@
 #include <cstring>
 #include <immintrin.h>
 
+#include "engine/avx512.hpp"
 #include "engine/contact_geometry.hpp"
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
@@ -178,15 +179,10 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
   _mm256_zeroupper(); // (see above)
 }
 
-bool avx512_wall_scan_available() noexcept {
-  static const bool available = __builtin_cpu_supports("avx512f");
-  return available;
-}
-
 void select_wall_touching(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
                           const Vec3& v_wall, std::size_t begin, std::size_t end, PairBatch& batch,
                           std::uint32_t* entry, WallSelection& out) noexcept {
-  if (avx512_wall_scan_available())
+  if (avx512_available())
     select_wall_touching_by_eight(wall, wc, p, v_wall, begin, end, batch, entry, out);
   else
     select_wall_touching_one_by_one(wall, wc, p, v_wall, begin, end, batch, entry, out);

@@ -36,7 +36,7 @@ void select_wall_touching(const Wall& wall, const WallContacts& wc, const Partic
                           std::uint32_t* entry, WallSelection& out) noexcept;
 
 // The two ways of it, for the tests: one entry at a time, and eight at a time (only where
-// avx512_wall_scan_available()).
+// avx512_available(), engine/avx512.hpp).
 void select_wall_touching_one_by_one(const Wall& wall, const WallContacts& wc,
                                      const ParticleStore& p, const Vec3& v_wall, std::size_t begin,
                                      std::size_t end, PairBatch& batch, std::uint32_t* entry,
@@ -45,6 +45,5 @@ void select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, con
                                    const Vec3& v_wall, std::size_t begin, std::size_t end,
                                    PairBatch& batch, std::uint32_t* entry,
                                    WallSelection& out) noexcept;
-bool avx512_wall_scan_available() noexcept;
 
 } // namespace tamp::engine

@@ -636,7 +636,7 @@ void World::finish_step() {
   for (std::size_t i = 0; i < n; ++i) {
     const double v2 = close_half_kick(p.v[i], p.omega[i], kick_v_[i], kick_omega_[i], p.force[i],
                                       p.torque[i], cap, capped);
-    vmax2 = !(v2 <= vmax2) ? v2 : vmax2; // NaN compares false: a runaway is kept
+    vmax2 = fold_speed2(vmax2, v2);
   }
   for (const std::size_t i : attached_slots_) {
     p.v[i] = walls[static_cast<std::size_t>(p.attached[i])].velocity();
@@ -654,8 +654,7 @@ void World::finish_step() {
   if (bodies_.size() > 0) {
     place_members(false);
     for (const std::uint32_t i : bodies_.slot) {
-      const double v2 = norm2(p.v[i]);
-      vmax2 = !(v2 <= vmax2) ? v2 : vmax2;
+      vmax2 = fold_speed2(vmax2, norm2(p.v[i]));
     }
   }
   max_speed2_ = vmax2; // before the cap: a runaway is still seen

@@ -12,7 +12,6 @@
 #include <type_traits>
 #include <variant>
 
-#include "engine/contact_geometry.hpp"
 #include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/avx512.hpp"
 #include "engine/integration_pass.hpp"
 #include "support/same_bits.hpp"
 #include "support/vector_state.hpp"
@@ -88,7 +89,7 @@ void compare(const Particles& start, std::size_t begin, std::size_t end, const I
 } // namespace
 
 TEST(IntegrationPass, EightAtATimeGivesTheBitsOfOneAtATime) {
-  if (!avx512_integration_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
   const Particles p = draw(75, 1);
   std::size_t capped = 0;
   for (const bool closing : {false, true})
@@ -106,7 +107,7 @@ TEST(IntegrationPass, EightAtATimeGivesTheBitsOfOneAtATime) {
 }
 
 TEST(IntegrationPass, ANaNForceGivesTheBitsOfOneAtATime) {
-  if (!avx512_integration_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
   Particles p = draw(40, 2);
   p.force[19].y = std::numeric_limits<double>::quiet_NaN(); // a runaway
   IntegrationTotals t;
@@ -120,7 +121,7 @@ TEST(IntegrationPass, ANaNForceGivesTheBitsOfOneAtATime) {
 }
 
 TEST(IntegrationPass, TheLargestDisplacementsAreFoundInAnyLane) {
-  if (!avx512_integration_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
   // Each particle in turn has the largest displacement, and the next one the second: every lane
   // of an eight, and two in one eight.
   for (std::size_t far = 0; far + 1 < 32; ++far) {

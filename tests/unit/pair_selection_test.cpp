@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/avx512.hpp"
 #include "engine/pair_selection.hpp"
 #include "support/vector_state.hpp"
 
@@ -60,7 +61,7 @@ void expect_same(const PairSelection& a, const PairBatch& ba, const std::uint32_
 } // namespace
 
 TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
-  if (!avx512_scan_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
   const PeriodicXY none;
   std::size_t selected = 0, opened = 0, nan = 0;
   for (const unsigned seed : {1u, 2u, 3u}) {
@@ -93,7 +94,7 @@ TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
   const Scene s = scene(4);
   std::size_t appended = 0, opened_pairs = 0;
   for (const bool eight : {false, true}) {
-    if (eight && !avx512_scan_available()) continue;
+    if (eight && !avx512_available()) continue;
     auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                     PairSelection& out) {
       if (eight)
@@ -134,7 +135,7 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
   s.c.touching[k] = 1;
   const PeriodicXY none;
   for (const bool eight : {false, true}) {
-    if (eight && !avx512_scan_available()) continue;
+    if (eight && !avx512_available()) continue;
     for (const bool holds_apart : {false, true}) {
       PairBatch b;
       std::uint32_t slot[PairBatch::kCapacity];

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/avx512.hpp"
 #include "engine/wall_selection.hpp"
 #include "support/same_bits.hpp"
 #include "support/vector_state.hpp"
@@ -104,7 +105,7 @@ void expect_same(const WallSelection& a, const PairBatch& ba, const std::uint32_
 } // namespace
 
 TEST(WallSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
-  if (!avx512_wall_scan_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
   for (const Vec3 v_wall : {Vec3{0.0, 0.0, -0.05}, Vec3{}})
     for (const auto& [shape, bounded] :
          {std::pair{WallShape::cylinder_inner, false}, std::pair{WallShape::plane, true},
