@@ -23,6 +23,10 @@ void integrate_one(const IntegrationArrays& a, const IntegrationStep& s, std::si
   }
   a.v[i] += a.kick_v[i] * a.force[i];
   a.omega[i] += a.kick_omega[i] * a.torque[i];
+  if (a.mass != nullptr) {
+    a.force[i] = a.mass[i] * s.gravity;
+    a.torque[i] = {};
+  }
   a.x[i] += s.dt * a.v[i];
   if (a.x_at_build != nullptr) out.drifts.add(norm2(a.x[i] - a.x_at_build[i]));
 }
@@ -85,6 +89,14 @@ void integrate_particles_one_by_one(const IntegrationArrays& a, const Integratio
   const __m512d dt = _mm512_set1_pd(s.dt);
   const bool capping = s.cap > 0.0;
   const __m512d cap2 = _mm512_set1_pd(s.cap * s.cap);
+  // g over the three vectors of eight particles' components (x y z x y z ...).
+  const double gravity[3] = {s.gravity.x, s.gravity.y, s.gravity.z};
+  Eight g;
+  for (int r = 0; r < 3; ++r) {
+    alignas(64) double lanes[8];
+    for (int l = 0; l < 8; ++l) lanes[l] = gravity[(8 * r + l) % 3];
+    g.r[r] = _mm512_load_pd(lanes);
+  }
   std::size_t i = begin;
   for (; i + 8 <= end; i += 8) {
     Eight v = load_eight(a.v + i), w = load_eight(a.omega + i);
@@ -121,6 +133,15 @@ void integrate_particles_one_by_one(const IntegrationArrays& a, const Integratio
     store_eight(a.v + i, v);
     store_eight(a.omega + i, w);
     store_eight(a.x + i, x);
+    if (a.mass != nullptr) { // the weights m g, the torques zero
+      const __m512d m = _mm512_loadu_pd(a.mass + i);
+      Eight weight;
+      for (int r = 0; r < 3; ++r)
+        weight.r[r] = _mm512_mul_pd(_mm512_permutexvar_pd(spread[r], m), g.r[r]);
+      store_eight(a.force + i, weight);
+      store_eight(a.torque + i,
+                  Eight{{_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}});
+    }
     if (a.x_at_build == nullptr) continue;
     const Eight b = load_eight(a.x_at_build + i);
     Eight d;

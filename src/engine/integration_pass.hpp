@@ -7,6 +7,10 @@
 // was scalar, about 50 floating-point operations per particle, and a sixth of a wide size
 // distribution's press (which holds 0.56 contacts per particle). Eight particles whose closed
 // speed is NaN or over the cap are taken one at a time, as are the last n mod 8.
+//
+// With `mass`, the pass also sets each particle's force to its weight, m g, and its torque to
+// zero, once its kicks have read them: the start of the next force sum, which the batched pair
+// stage would otherwise set in a pass of its own over the particles (World::forces_preset_).
 #include <cmath>
 #include <cstddef>
 
@@ -40,17 +44,19 @@ struct IntegrationArrays {
   Vec3* x = nullptr;
   Vec3* v = nullptr;
   Vec3* omega = nullptr;
-  const Vec3* force = nullptr;
-  const Vec3* torque = nullptr;
+  Vec3* force = nullptr;              // read by the kicks; with `mass`, then set to m g
+  Vec3* torque = nullptr;             // read by the kicks; with `mass`, then set to zero
   const double* kick_v = nullptr;     // dt/2 / m per particle
   const double* kick_omega = nullptr; // dt/2 / I per particle
   const Vec3* x_at_build = nullptr;   // null: no displacement measured
+  const double* mass = nullptr;       // null: the forces and torques are left as they are
 };
 
 struct IntegrationStep {
   double dt = 0.0;
   double cap = 0.0;     // the velocity cap [m/s]; 0: none
   bool closing = false; // the step before was left open: close it first
+  Vec3 gravity;         // g of the weights m g (with IntegrationArrays::mass)
 };
 
 struct IntegrationTotals {

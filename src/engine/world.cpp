@@ -529,6 +529,7 @@ void World::compute_forces() {
   compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
   gather_body_forces();
   forces_valid_ = true;
+  forces_preset_ = false;
 }
 
 void World::refresh_kicks() {
@@ -567,11 +568,21 @@ void World::advance() {
   // every particle's state from memory). Eight particles at a time where the processor can
   // (engine/integration_pass.hpp).
   const bool closing = kick_pending_;
-  const IntegrationArrays arrays{p.x.data(),         p.v.data(),
-                                 p.omega.data(),     p.force.data(),
-                                 p.torque.data(),    kick_v_.data(),
-                                 kick_omega_.data(), check_drift ? x_at_build_.data() : nullptr};
-  const IntegrationStep how{dt, settings_.velocity_cap, closing};
+  // Where the batched pair stage comes next, the pass sets the forces to the weights once the
+  // kicks have read them: that stage's own pass over the particles was 5 % of a wide size
+  // distribution's run (forces_preset_).
+  const bool preset = uniform_pair_model_ >= 0 && !reference_only_;
+  const IntegrationArrays arrays{p.x.data(),
+                                 p.v.data(),
+                                 p.omega.data(),
+                                 p.force.data(),
+                                 p.torque.data(),
+                                 kick_v_.data(),
+                                 kick_omega_.data(),
+                                 check_drift ? x_at_build_.data() : nullptr,
+                                 preset ? p.mass.data() : nullptr};
+  const IntegrationStep how{dt, settings_.velocity_cap, closing,
+                            (1.0 / settings_.mass_scale) * settings_.gravity};
   double vmax2 = 0.0;
   std::size_t capped = 0;
 #pragma omp parallel reduction(largest_drifts : drifts) reduction(max : vmax2) \
@@ -615,6 +626,7 @@ void World::advance() {
   for (auto& w : walls) w.move_to(time_);
   drift_checked_ = check_drift;
   drifts_ = drifts;
+  forces_preset_ = preset;
   compute_forces();
   refresh_kicks(); // a rebuild may have re-ordered the particles: an open step's readers need them
   // Attached particles and clumps take their velocities from their wall and body after the kick:

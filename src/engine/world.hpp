@@ -217,6 +217,10 @@ private:
   // compute_forces() it calls; otherwise compute_forces() measures it.
   LargestDrifts drifts_;
   bool drift_checked_ = false;
+  // The forces are the weights m g and the torques zero, set by step()'s particles' pass for the
+  // batched pair stage that follows it (which then skips its own pass that sets them); cleared
+  // once the forces are computed.
+  bool forces_preset_ = false;
   // Each particle's dt/2 / m and dt/2 / I for the kicks, computed once instead of at every half
   // kick (four divisions per particle were half the integration's time), and again when particles
   // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).

@@ -233,12 +233,14 @@ void World::compute_pair_forces_batched() {
         c.result_rows() != ContactStore::ResultRows::listed)
       mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
       // (the barrier at the end of `single`: every thread sees the marks)
+    if (!forces_preset_) { // (set by the step's particles' pass: World::advance)
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_particles; ++i)
-      if (!shared_[i]) {
-        p.force[i] = p.mass[i] * g;
-        p.torque[i] = {};
-      }
+      for (std::size_t i = 0; i < n_particles; ++i)
+        if (!shared_[i]) {
+          p.force[i] = p.mass[i] * g;
+          p.torque[i] = {};
+        }
+    }
     PairBatch& batch = this_threads_batch();
     std::uint32_t slot[PairBatch::kCapacity];
     std::uint8_t opened[PairBatch::kCapacity] = {};

@@ -1,8 +1,9 @@
 // The particles' pass of a step (engine/integration_pass.hpp): eight at a time gives the bits of
 // one at a time (positions, velocities, spins and the totals: the two largest displacements, the
 // largest closed speed, the capped count) for every start and end modulo 8, with the step closed
-// or not, with and without the displacements, with the cap, and with a NaN; and it returns with
-// the vector registers' upper halves clean.
+// or not, with and without the displacements, with the cap, and with a NaN; with the weights
+// (the next force sum's start, m g and a zero torque, set after the kicks) and without (the forces
+// left as they were); and it returns with the vector registers' upper halves clean.
 #include <cmath>
 #include <cstddef>
 #include <gtest/gtest.h>
@@ -26,11 +27,18 @@ namespace {
 
 struct Particles {
   std::vector<Vec3> x, v, omega, force, torque, x_at_build;
-  std::vector<double> kick_v, kick_omega;
+  std::vector<double> kick_v, kick_omega, mass;
 
-  IntegrationArrays arrays(bool drift) {
-    return {x.data(),      v.data(),      omega.data(),      force.data(),
-            torque.data(), kick_v.data(), kick_omega.data(), drift ? x_at_build.data() : nullptr};
+  IntegrationArrays arrays(bool drift, bool weights) {
+    return {x.data(),
+            v.data(),
+            omega.data(),
+            force.data(),
+            torque.data(),
+            kick_v.data(),
+            kick_omega.data(),
+            drift ? x_at_build.data() : nullptr,
+            weights ? mass.data() : nullptr};
   }
 };
 
@@ -53,14 +61,18 @@ Particles draw(std::size_t n, unsigned seed) {
     p.torque.push_back(vec(1e-7));
     p.kick_v.push_back(std::pow(10.0, 1.0 + 2.0 * u(rng)));
     p.kick_omega.push_back(std::pow(10.0, 5.0 + 2.0 * u(rng)));
+    p.mass.push_back(std::pow(10.0, -6.0 + 2.0 * u(rng)));
   }
   return p;
 }
 
+bool same_vec(const Vec3& a, const Vec3& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
+
 void expect_same(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const char* what) {
   for (std::size_t i = 0; i < a.size(); ++i)
-    EXPECT_TRUE(same_bits(a[i].x, b[i].x) && same_bits(a[i].y, b[i].y) && same_bits(a[i].z, b[i].z))
-        << what << " of particle " << i;
+    EXPECT_TRUE(same_vec(a[i], b[i])) << what << " of particle " << i;
 }
 
 void expect_same(const IntegrationTotals& a, const IntegrationTotals& b) {
@@ -72,18 +84,39 @@ void expect_same(const IntegrationTotals& a, const IntegrationTotals& b) {
 }
 
 // Both ways over begin .. end of the same particles; each result compared.
+// With `weights`, the forces and torques of begin .. end-1 are then m g and zero, and the others'
+// as they were; without, every force and torque is as it was.
 void compare(const Particles& start, std::size_t begin, std::size_t end, const IntegrationStep& s,
-             bool drift, IntegrationTotals* totals = nullptr) {
+             bool drift, bool weights, IntegrationTotals* totals = nullptr) {
   Particles one = start, eight = start;
   IntegrationTotals t1, t8;
-  integrate_particles_one_by_one(one.arrays(drift), s, begin, end, t1);
-  integrate_particles_by_eight(eight.arrays(drift), s, begin, end, t8);
+  integrate_particles_one_by_one(one.arrays(drift, weights), s, begin, end, t1);
+  integrate_particles_by_eight(eight.arrays(drift, weights), s, begin, end, t8);
   EXPECT_TRUE(upper_vector_state_clean()) << "begin " << begin << " end " << end;
   expect_same(one.x, eight.x, "position");
   expect_same(one.v, eight.v, "velocity");
   expect_same(one.omega, eight.omega, "spin");
+  expect_same(one.force, eight.force, "force");
+  expect_same(one.torque, eight.torque, "torque");
   expect_same(t1, t8);
+  for (std::size_t i = 0; i < start.x.size(); ++i) {
+    const bool set = weights && i >= begin && i < end;
+    const Vec3 weight{start.mass[i] * s.gravity.x, start.mass[i] * s.gravity.y,
+                      start.mass[i] * s.gravity.z};
+    EXPECT_TRUE(same_vec(eight.force[i], set ? weight : start.force[i])) << "force of " << i;
+    EXPECT_TRUE(same_vec(eight.torque[i], set ? Vec3{} : start.torque[i])) << "torque of " << i;
+  }
   if (totals != nullptr) *totals = t1;
+}
+
+// A step of 1 us with a gravity that has all three components (a tilted die).
+IntegrationStep step_of(double cap, bool closing) {
+  IntegrationStep s;
+  s.dt = 1e-6;
+  s.cap = cap;
+  s.closing = closing;
+  s.gravity = {0.3, -1.7, -9.81};
+  return s;
 }
 
 } // namespace
@@ -98,7 +131,7 @@ TEST(IntegrationPass, EightAtATimeGivesTheBitsOfOneAtATime) {
         for (std::size_t begin = 0; begin < 9; ++begin)
           for (std::size_t end = 60; end <= 75; ++end) {
             IntegrationTotals t;
-            compare(p, begin, end, {1e-6, cap, closing}, drift, &t);
+            compare(p, begin, end, step_of(cap, closing), drift, (begin + end) % 2 == 0, &t);
             capped += t.capped;
             EXPECT_TRUE(!drift || t.drifts.second > 0.0);
             EXPECT_TRUE(!closing || t.largest_v2 > 0.0);
@@ -112,11 +145,12 @@ TEST(IntegrationPass, ANaNForceGivesTheBitsOfOneAtATime) {
   p.force[19].y = std::numeric_limits<double>::quiet_NaN(); // a runaway
   IntegrationTotals t;
   for (const bool closing : {true, false}) { // taken one at a time, and eight at a time
-    compare(p, 0, 40, {1e-6, 0.0, closing}, true, &t);
+    for (const bool weights : {false, true})
+      compare(p, 0, 40, step_of(0.0, closing), true, weights, &t);
     EXPECT_TRUE(std::isnan(t.drifts.first)) << "the NaN position reaches the drift test";
   }
   // With the closing kick the NaN speed is folded in, and later particles' speeds follow it.
-  compare(p, 0, 20, {1e-6, 0.0, true}, true, &t);
+  compare(p, 0, 20, step_of(0.0, true), true, true, &t);
   EXPECT_TRUE(std::isnan(t.largest_v2));
 }
 
@@ -129,7 +163,7 @@ TEST(IntegrationPass, TheLargestDisplacementsAreFoundInAnyLane) {
     p.x[far] = p.x_at_build[far] + Vec3{3e-4, 0.0, 0.0};
     p.x[far + 1] = p.x_at_build[far + 1] + Vec3{0.0, -2e-4, 0.0};
     IntegrationTotals t;
-    compare(p, 0, 32, {1e-6, 0.0, false}, true, &t);
+    compare(p, 0, 32, step_of(0.0, false), true, false, &t);
     EXPECT_NEAR(std::sqrt(t.drifts.first), 3e-4, 1e-5) << far;
     EXPECT_NEAR(std::sqrt(t.drifts.second), 2e-4, 1e-5) << far;
   }
