@@ -15,6 +15,7 @@
 #include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
+#include "engine/pair_particles_gather.hpp"
 #include "engine/pair_selection.hpp"
 #include "engine/world.hpp"
 
@@ -232,7 +233,7 @@ void World::compute_pair_forces_batched() {
     if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
         c.result_rows() != ContactStore::ResultRows::listed)
       mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
-      // (the barrier at the end of `single`: every thread sees the marks)
+    // (the barrier at the end of `single`: every thread sees the marks)
     if (!forces_preset_) { // (set by the step's particles' pass: World::advance)
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n_particles; ++i)
@@ -276,19 +277,9 @@ void World::compute_pair_forces_batched() {
       }
       const std::size_t n = selected.touching;
       if (clock) scan_ticks += static_cast<double>(stage_ticks() - scan_start);
-      // The rest of the touching pairs' kinematics (and Hertz-Mindlin's springs).
-      for (std::size_t q = 0; q < n; ++q) {
-        const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-        batch.mi[q] = p.mass[i], batch.mj[q] = p.mass[j];
-        batch.vix[q] = p.v[i].x, batch.viy[q] = p.v[i].y, batch.viz[q] = p.v[i].z;
-        batch.vjx[q] = p.v[j].x, batch.vjy[q] = p.v[j].y, batch.vjz[q] = p.v[j].z;
-        batch.wix[q] = p.omega[i].x, batch.wiy[q] = p.omega[i].y, batch.wiz[q] = p.omega[i].z;
-        batch.wjx[q] = p.omega[j].x, batch.wjy[q] = p.omega[j].y, batch.wjz[q] = p.omega[j].z;
-        if (hm_kernel) { // the Hertz-Mindlin State is its spring
-          const double* xi = c.state[k];
-          batch.xix[q] = xi[0], batch.xiy[q] = xi[1], batch.xiz[q] = xi[2];
-        }
-      }
+      // The rest of the touching pairs' kinematics (and Hertz-Mindlin's springs: its State is
+      // its spring), engine/pair_particles_gather.hpp.
+      gather_pair_particles(c, p, slot, n, hm_kernel, batch);
       batch.size = n;
       if (hm_kernel) {
         evaluate_hertz_mindlin_batch(*hertz_mindlin, dt, batch);
