@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <immintrin.h>
+#include <unistd.h>
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design, and masked off.
@@ -75,11 +76,14 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
 // Eight candidates per step: a pair (i, j) is one 64-bit lane, i in its low half. The positions
 // are gathered as the doubles at 3i, 3i+1 and 3i+2 of the Vec3 array. Masked lanes past `end`
 // read nothing.
-[[gnu::target("avx512f")]] void select_touching_by_eight(const ContactStore& c,
-                                                         const ParticleStore& p, std::size_t begin,
-                                                         std::size_t end, bool holds_apart,
-                                                         PairBatch& batch, std::uint32_t* slot,
-                                                         PairSelection& out) noexcept {
+// (Two copies, with and without the prefetches: with a run-time test in the loop instead, the
+// scan without them kept half their cost, 0.97 s against 0.91 over the tabulated law's 5,000
+// steps.)
+namespace {
+template <bool kPrefetching>
+[[gnu::target("avx512f")]] void
+by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::size_t end,
+         bool holds_apart, PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
   static_assert(sizeof(PairIndex) == 8 && sizeof(Vec3) == 3 * sizeof(double));
   const PairIndex* pairs = c.pairs.data();
   const double* xs = &p.x.data()->x;
@@ -89,8 +93,9 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
   const __m512d zero = _mm512_setzero_pd();
   std::size_t n = out.touching, opened = 0;
   for (std::size_t k = begin; k < end; k += 8) {
-    for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
-      prefetch(p.x.data() + pairs[a + kLookahead].j);
+    if constexpr (kPrefetching)
+      for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
+        prefetch(p.x.data() + pairs[a + kLookahead].j);
     const std::size_t left = end - k;
     const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1u);
     const __m512i ij = _mm512_maskz_loadu_epi64(lanes, pairs + k);
@@ -128,7 +133,7 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
     for (unsigned m = now; m != 0; m &= m - 1) {
       const auto kk = static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));
       slot[n++] = kk;
-      prefetch_second(p, pairs[kk].j);
+      if constexpr (kPrefetching) prefetch_second(p, pairs[kk].j);
     }
     for (unsigned m = was & ~static_cast<unsigned>(now) & 0xffu; m != 0; m &= m - 1)
       out.opened_slot[opened++] =
@@ -137,12 +142,34 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
   out.touching = n;
   out.opened = opened;
 }
+} // namespace
+
+[[gnu::target("avx512f")]] void
+select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                         std::size_t end, bool holds_apart, bool prefetching, PairBatch& batch,
+                         std::uint32_t* slot, PairSelection& out) noexcept {
+  if (prefetching)
+    by_eight<true>(c, p, begin, end, holds_apart, batch, slot, out);
+  else
+    by_eight<false>(c, p, begin, end, holds_apart, batch, slot, out);
+}
+
+bool prefetch_pays(std::size_t n) noexcept {
+  static const std::size_t l2_bytes = [] {
+    const long reported = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return reported > 0 ? static_cast<std::size_t>(reported) : std::size_t{1} << 20;
+  }();
+  // x, v, omega, force and torque, and the mass: 128 bytes.
+  constexpr std::size_t kBytesPerParticle = 5 * sizeof(Vec3) + sizeof(double);
+  return n * kBytesPerParticle > l2_bytes;
+}
 
 void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
                      std::size_t end, bool holds_apart, const PeriodicXY& periodic,
                      PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
   if (!periodic.on() && avx512_available())
-    select_touching_by_eight(c, p, begin, end, holds_apart, batch, slot, out);
+    select_touching_by_eight(c, p, begin, end, holds_apart, prefetch_pays(p.size()), batch, slot,
+                             out);
   else
     select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
 }

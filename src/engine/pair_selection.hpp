@@ -3,12 +3,15 @@
 // which candidate pairs of a block touch. Their separations, radii and slots go into the batch;
 // the pairs that touched at the last evaluation and no longer do are listed, for the caller to
 // open. With AVX-512 it takes eight candidates at a time (gathers, a compare, a compress), with
-// the same operations in the same order, so the same selection and the same bits, and it
-// prefetches what comes next: the positions of the candidates one batch ahead, and the velocities,
-// spins, masses, forces and torques of each touching pair's second particle, which the batch reads
-// and writes next (a 200k bed no longer fits the caches: -10 % of its run; 50k on two threads -5
-// to -15 %; 10k -1 to -3 %). Without AVX-512, and in a periodic box, it is the loop it was, one
-// candidate at a time.
+// the same operations in the same order, so the same selection and the same bits. In a bed whose
+// particles' data outgrow a core's L2 cache it prefetches what comes next: the positions of the
+// candidates one batch ahead, and the velocities, spins, masses, forces and torques of each
+// touching pair's second particle, which the batch reads and writes next (on the AMD host of
+// 2026-12-17: 200k -10 % of its run, 50k on two threads -5 to -15 %). In a bed that fits, the
+// prefetches are work for nothing: on the Intel host of 2026-12-21 (2 MiB of L2 per core) they
+// cost the 10k bed's scan 13 % and the tabulated law's whole run 2-3 %, and gained nothing at
+// 50k or 200k within the noise. Without AVX-512, and in a periodic box, it is the loop it was,
+// one candidate at a time.
 #include <cstddef>
 #include <cstdint>
 
@@ -39,7 +42,12 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
                                 std::size_t end, bool holds_apart, const PeriodicXY& periodic,
                                 PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
 void select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                              std::size_t end, bool holds_apart, PairBatch& batch,
+                              std::size_t end, bool holds_apart, bool prefetching, PairBatch& batch,
                               std::uint32_t* slot, PairSelection& out) noexcept;
+
+// Whether a bed of n particles is one to prefetch for: their data the pair stage reads and writes
+// (position, velocity, spin, mass, force, torque: 128 bytes each) exceed a core's L2 cache (as
+// the system reports it; 1 MiB where it does not).
+bool prefetch_pays(std::size_t n) noexcept;
 
 } // namespace tamp::engine

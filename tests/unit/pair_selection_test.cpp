@@ -73,7 +73,9 @@ TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
           std::uint32_t sa[PairBatch::kCapacity], sb[PairBatch::kCapacity];
           PairSelection a, b;
           select_touching_one_by_one(s.c, s.p, begin, begin + length, holds_apart, none, ba, sa, a);
-          select_touching_by_eight(s.c, s.p, begin, begin + length, holds_apart, bb, sb, b);
+          // (with the prefetches in every other block: they change nothing)
+          select_touching_by_eight(s.c, s.p, begin, begin + length, holds_apart, begin % 2 == 0, bb,
+                                   sb, b);
           EXPECT_TRUE(upper_vector_state_clean());
           expect_same(a, ba, sa, b, bb, sb);
           selected += a.touching, opened += a.opened;
@@ -98,7 +100,7 @@ TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
     auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                     PairSelection& out) {
       if (eight)
-        select_touching_by_eight(s.c, s.p, begin, end, false, b, slot, out);
+        select_touching_by_eight(s.c, s.p, begin, end, false, true, b, slot, out);
       else
         select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
     };
@@ -141,13 +143,21 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
       std::uint32_t slot[PairBatch::kCapacity];
       PairSelection out;
       if (eight)
-        select_touching_by_eight(s.c, s.p, k, k + 1, holds_apart, b, slot, out);
+        select_touching_by_eight(s.c, s.p, k, k + 1, holds_apart, false, b, slot, out);
       else
         select_touching_one_by_one(s.c, s.p, k, k + 1, holds_apart, none, b, slot, out);
       EXPECT_EQ(out.touching, holds_apart ? 1u : 0u);
       EXPECT_EQ(out.opened, holds_apart ? 0u : 1u);
     }
   }
+}
+
+TEST(PairSelection, PrefetchesOnlyForABedBeyondTheL2Cache) {
+  // 128 bytes a particle: a bed of a few thousand fits any L2 cache of this century, 10 million
+  // (1.28 GB) none.
+  EXPECT_FALSE(prefetch_pays(1000));
+  EXPECT_TRUE(prefetch_pays(10'000'000));
+  EXPECT_FALSE(prefetch_pays(0));
 }
 
 } // namespace tamp_tests::unit_pair_selection_test
