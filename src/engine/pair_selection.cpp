@@ -91,6 +91,7 @@ by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::
   const std::size_t ahead_end = c.size() > kLookahead ? c.size() - kLookahead : 0;
   const __m512i low = _mm512_set1_epi64(0xffffffffLL);
   const __m512d zero = _mm512_setzero_pd();
+  const __m512i lane_index = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
   std::size_t n = out.touching, opened = 0;
   for (std::size_t k = begin; k < end; k += 8) {
     if constexpr (kPrefetching)
@@ -130,11 +131,14 @@ by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::
     _mm512_mask_storeu_pd(batch.dz + n, first, _mm512_maskz_compress_pd(now, dz));
     _mm512_mask_storeu_pd(batch.ri + n, first, _mm512_maskz_compress_pd(now, ri));
     _mm512_mask_storeu_pd(batch.rj + n, first, _mm512_maskz_compress_pd(now, rj));
-    for (unsigned m = now; m != 0; m &= m - 1) {
-      const auto kk = static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));
-      slot[n++] = kk;
-      if constexpr (kPrefetching) prefetch_second(p, pairs[kk].j);
-    }
+    // The slots compressed as the values are: a loop over the touching lanes (0-8 of them)
+    // mispredicted its exit about once per eight candidates.
+    const __m512i ks = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(k)), lane_index);
+    _mm512_mask_storeu_epi32(slot + n, first, _mm512_maskz_compress_epi32(now, ks));
+    if constexpr (kPrefetching)
+      for (unsigned m = now; m != 0; m &= m - 1)
+        prefetch_second(p, pairs[k + static_cast<std::size_t>(__builtin_ctz(m))].j);
+    n += static_cast<std::size_t>(count);
     for (unsigned m = was & ~static_cast<unsigned>(now) & 0xffu; m != 0; m &= m - 1)
       out.opened_slot[opened++] =
           static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));

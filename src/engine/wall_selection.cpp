@@ -76,6 +76,7 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
   const __m512d vwx = _mm512_set1_pd(v_wall.x), vwy = _mm512_set1_pd(v_wall.y);
   const __m512d vwz = _mm512_set1_pd(v_wall.z);
   const __m512i sign = _mm512_set1_epi64(static_cast<long long>(0x8000000000000000ULL));
+  const __m512i lane_index = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
   std::size_t n = out.touching;
   double worst = out.worst;
   for (std::size_t k = begin; k < end; k += 8) {
@@ -171,8 +172,10 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
     put(b.aix, ax), put(b.aiy, ay), put(b.aiz, az);
     put(b.ri, r), put(b.inertia_i, inertia);
     put(b.wix, wx), put(b.wiy, wy), put(b.wiz, wz);
-    for (unsigned m = now; m != 0; m &= m - 1)
-      entry[n++] = static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));
+    // The entries compressed as the values are (engine/pair_selection.cpp says why).
+    const __m512i ks = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(k)), lane_index);
+    _mm512_mask_storeu_epi32(entry + n, first, _mm512_maskz_compress_epi32(now, ks));
+    n += static_cast<std::size_t>(count);
   }
   out.touching = n;
   out.worst = worst;
