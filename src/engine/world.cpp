@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <omp.h>
+#include <utility>
 
 #include "core/diagnostics.hpp"
 #include "engine/contact_geometry.hpp"
@@ -509,6 +510,8 @@ void World::gather_forces() {
 }
 
 void World::compute_forces() {
+  // Taken at once: a call that throws leaves no preset behind for a later one.
+  const bool preset = std::exchange(forces_preset_, false);
   if (!drift_checked_ && !rebuild_pending_) drifts_ = drifts_since_build();
   drift_checked_ = false;
   const bool rebuild = rebuild_pending_ || drifts_.exceed(settings_.skin);
@@ -519,7 +522,7 @@ void World::compute_forces() {
   {
     const StageTimer timer(time_stages_, stage_seconds_.pairs);
     if (uniform_pair_model_ >= 0 && !reference_only_) { // sets force = gravity + pair forces
-      compute_pair_forces_batched();
+      compute_pair_forces_batched(preset);
     } else {
       compute_pair_forces();
       gather_forces(); // sets force = gravity + pair forces
@@ -529,7 +532,6 @@ void World::compute_forces() {
   compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
   gather_body_forces();
   forces_valid_ = true;
-  forces_preset_ = false;
 }
 
 void World::refresh_kicks() {

@@ -156,8 +156,9 @@ private:
   LargestDrifts drifts_since_build() const;
   void compute_pair_forces();
   // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
-  // whose particle pairs all have one law.
-  void compute_pair_forces_batched();
+  // whose particle pairs all have one law. `forces_preset`: the forces are the weights already
+  // and the torques zero (forces_preset_).
+  void compute_pair_forces_batched(bool forces_preset);
   // The one law of every particle pair, or -1: set at each neighbour-list build.
   void find_uniform_pair_model();
   int uniform_pair_model_ = -1;
@@ -218,8 +219,8 @@ private:
   LargestDrifts drifts_;
   bool drift_checked_ = false;
   // The forces are the weights m g and the torques zero, set by step()'s particles' pass for the
-  // batched pair stage that follows it (which then skips its own pass that sets them); cleared
-  // once the forces are computed.
+  // batched pair stage that follows it (which then skips its own pass that sets them); taken
+  // and cleared by the compute_forces() that follows.
   bool forces_preset_ = false;
   // Each particle's dt/2 / m and dt/2 / I for the kicks, computed once instead of at every half
   // kick (four divisions per particle were half the integration's time), and again when particles

@@ -204,7 +204,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
   shared_threads_ = threads;
 }
 
-void World::compute_pair_forces_batched() {
+void World::compute_pair_forces_batched(const bool forces_preset) {
   const contact::ContactModel& model = models_[static_cast<std::size_t>(uniform_pair_model_)];
   const auto* hertz_mindlin = std::get_if<contact::HertzMindlin::Params>(&model.law);
   // The whole of Hertz-Mindlin in one kernel (its rolling friction added after it); any other law
@@ -234,7 +234,7 @@ void World::compute_pair_forces_batched() {
         c.result_rows() != ContactStore::ResultRows::listed)
       mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
     // (the barrier at the end of `single`: every thread sees the marks)
-    if (!forces_preset_) { // (set by the step's particles' pass: World::advance)
+    if (!forces_preset) { // (set by the step's particles' pass: World::advance)
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n_particles; ++i)
         if (!shared_[i]) {
