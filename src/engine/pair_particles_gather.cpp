@@ -60,7 +60,7 @@ namespace {
   const __m512i low = _mm512_set1_epi64(0xffffffffLL);
   for (std::size_t q = 0; q < n; q += 8) {
     const std::size_t left = n - q;
-    const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1u);
+    const __mmask8 lanes = first_lanes(left);
     const __m256i k = _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(lanes, slot + q));
     const __m512i ij = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), lanes, k, pairs, 8);
     const __m512i i = _mm512_and_epi64(ij, low);

@@ -98,7 +98,7 @@ by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::
       for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
         prefetch(p.x.data() + pairs[a + kLookahead].j);
     const std::size_t left = end - k;
-    const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1u);
+    const __mmask8 lanes = first_lanes(left);
     const __m512i ij = _mm512_maskz_loadu_epi64(lanes, pairs + k);
     const __m512i i = _mm512_and_epi64(ij, low);
     const __m512i j = _mm512_srli_epi64(ij, 32);

@@ -81,7 +81,7 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
   double worst = out.worst;
   for (std::size_t k = begin; k < end; k += 8) {
     const std::size_t left = end - k;
-    const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1u);
+    const __mmask8 lanes = first_lanes(left);
     // (The eight indices through a 16-lane load: a 256-bit masked load would need AVX512VL.)
     const __m512i i = _mm512_cvtepu32_epi64(_mm512_castsi512_si256(
         _mm512_maskz_loadu_epi32(static_cast<__mmask16>(lanes), particle + k)));

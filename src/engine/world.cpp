@@ -88,7 +88,7 @@ void World::add_clump(std::int64_t id, const Vec3& x, const Quaternion& q,
 
 void World::gather_body_forces() {
   auto& p = particles;
-  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
+  const Vec3 g = gravity_per_mass(); // on the real mass
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     // Each member's force less the gravity gather_forces gave it (on the body's mass), then the
     // body's weight at its centre of mass.
@@ -272,7 +272,7 @@ void World::attach(const std::vector<std::size_t>& slots, std::size_t w) {
 Vec3 World::attached_force(std::size_t w) const {
   // The particles' total force less what the walls (the die's friction on the layer included)
   // and gravity put on them: the force of the rest of the bed.
-  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity;
+  const Vec3 g = gravity_per_mass();
   Vec3 f;
   for (const std::size_t i : attached_slots_) {
     if (particles.attached[i] != static_cast<std::int32_t>(w)) continue;
@@ -500,7 +500,7 @@ void World::gather_forces() {
   auto& p = particles;
   const auto& c = contacts_;
   const std::size_t n = p.size();
-  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
+  const Vec3 g = gravity_per_mass(); // on the real mass
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     const ContactStore::Sums sums = c.sums_of(static_cast<std::uint32_t>(i), p.mass[i] * g);
@@ -583,8 +583,7 @@ void World::advance() {
                                  kick_omega_.data(),
                                  check_drift ? x_at_build_.data() : nullptr,
                                  preset ? p.mass.data() : nullptr};
-  const IntegrationStep how{dt, settings_.velocity_cap, closing,
-                            (1.0 / settings_.mass_scale) * settings_.gravity};
+  const IntegrationStep how{dt, settings_.velocity_cap, closing, gravity_per_mass()};
   double vmax2 = 0.0;
   std::size_t capped = 0;
 #pragma omp parallel reduction(largest_drifts : drifts) reduction(max : vmax2) \

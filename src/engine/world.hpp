@@ -154,6 +154,12 @@ private:
   void apply_order(const std::vector<std::uint32_t>& order);
   // The two largest displacements since the last build, over every particle.
   LargestDrifts drifts_since_build() const;
+  // Gravity per unit of a particle's (scaled) mass, so that m g is its real weight: the one
+  // expression of every weight (the force sums' start, the particles' pass that presets it, the
+  // clumps, the layer's force), which must agree to the bit.
+  Vec3 gravity_per_mass() const noexcept {
+    return (1.0 / settings_.mass_scale) * settings_.gravity;
+  }
   void compute_pair_forces();
   // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
   // whose particle pairs all have one law. `forces_preset`: the forces are the weights already

@@ -217,7 +217,7 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
   const std::size_t np = c.size();
   const std::size_t batches = (np + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   const double dt = settings_.dt;
-  const Vec3 g = (1.0 / settings_.mass_scale) * settings_.gravity; // on the real mass
+  const Vec3 g = gravity_per_mass(); // on the real mass
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
   const std::size_t scan_block =
       2 * touching_pairs_ < np ? PairBatch::kCapacity / 4 : PairBatch::kCapacity;
