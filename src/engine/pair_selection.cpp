@@ -2,6 +2,7 @@
 
 #include "engine/avx512.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <immintrin.h>
 #include <unistd.h>
@@ -36,41 +37,42 @@ void prefetch_second(const ParticleStore& p, std::uint32_t j) noexcept {
 // (Two copies of the loop: a run-time test of cohesion in it cost 8 %.) Without prefetches: in
 // this loop they cost more than they saved at 10k (+6 to +10 %, against -4 % at 200k).
 template <bool kHoldsApart>
-void one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::size_t end,
-                const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
-                PairSelection& out) noexcept {
+std::size_t one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                       std::size_t end, const PeriodicXY& periodic, PairBatch& batch,
+                       std::uint32_t* slot, PairSelection& out) noexcept {
   const PairIndex* pairs = c.pairs.data();
   const Vec3* x = p.x.data();
   const double* radius = p.radius.data();
-  std::size_t n = out.touching, opened = 0;
+  std::size_t n = out.touching, opened = 0, k = begin;
   // Without a branch on the outcome (half the candidates do not touch: it would be mispredicted
   // half the time): every candidate is written at position n, which advances only if it touches.
-  for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-    const Vec3 d = periodic.image(x[j] - x[i]);
-    const double rsum = radius[i] + radius[j];
-    const bool was = c.touching[k] != 0;
-    bool now = !(norm2(d) >= rsum * rsum);
-    if constexpr (kHoldsApart) now = now || was;
-    batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
-    batch.ri[n] = radius[i], batch.rj[n] = radius[j];
-    slot[n] = static_cast<std::uint32_t>(k);
-    n += now ? 1 : 0;
-    if (!now & was) out.opened_slot[opened++] = static_cast<std::uint32_t>(k);
-  }
+  // Eight at a time while both lists have room for eight more, as the other way stops.
+  while (k < end && has_room_for_eight(n, opened))
+    for (const std::size_t eight_end = std::min(end, k + 8); k < eight_end; ++k) {
+      const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+      const Vec3 d = periodic.image(x[j] - x[i]);
+      const double rsum = radius[i] + radius[j];
+      const bool was = c.touching[k] != 0;
+      bool now = !(norm2(d) >= rsum * rsum);
+      if constexpr (kHoldsApart) now = now || was;
+      batch.dx[n] = d.x, batch.dy[n] = d.y, batch.dz[n] = d.z;
+      batch.ri[n] = radius[i], batch.rj[n] = radius[j];
+      slot[n] = static_cast<std::uint32_t>(k);
+      n += now ? 1 : 0;
+      if (!now & was) out.opened_slot[opened++] = static_cast<std::uint32_t>(k);
+    }
   out.touching = n;
   out.opened = opened;
+  return k;
 }
 } // namespace
 
-void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                                std::size_t end, bool holds_apart, const PeriodicXY& periodic,
-                                PairBatch& batch, std::uint32_t* slot,
-                                PairSelection& out) noexcept {
-  if (holds_apart)
-    one_by_one<true>(c, p, begin, end, periodic, batch, slot, out);
-  else
-    one_by_one<false>(c, p, begin, end, periodic, batch, slot, out);
+std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStore& p,
+                                       std::size_t begin, std::size_t end, bool holds_apart,
+                                       const PeriodicXY& periodic, PairBatch& batch,
+                                       std::uint32_t* slot, PairSelection& out) noexcept {
+  return holds_apart ? one_by_one<true>(c, p, begin, end, periodic, batch, slot, out)
+                     : one_by_one<false>(c, p, begin, end, periodic, batch, slot, out);
 }
 
 // Eight candidates per step: a pair (i, j) is one 64-bit lane, i in its low half. The positions
@@ -81,7 +83,7 @@ void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, s
 // steps.)
 namespace {
 template <bool kPrefetching>
-[[gnu::target("avx512f")]] void
+[[gnu::target("avx512f")]] std::size_t
 by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::size_t end,
          bool holds_apart, PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
   static_assert(sizeof(PairIndex) == 8 && sizeof(Vec3) == 3 * sizeof(double));
@@ -92,8 +94,8 @@ by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::
   const __m512i low = _mm512_set1_epi64(0xffffffffLL);
   const __m512d zero = _mm512_setzero_pd();
   const __m512i lane_index = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
-  std::size_t n = out.touching, opened = 0;
-  for (std::size_t k = begin; k < end; k += 8) {
+  std::size_t n = out.touching, opened = 0, k = begin;
+  for (; k < end && has_room_for_eight(n, opened); k += 8) {
     if constexpr (kPrefetching)
       for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
         prefetch(p.x.data() + pairs[a + kLookahead].j);
@@ -145,17 +147,16 @@ by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::
   }
   out.touching = n;
   out.opened = opened;
+  return std::min(k, end);
 }
 } // namespace
 
-[[gnu::target("avx512f")]] void
+[[gnu::target("avx512f")]] std::size_t
 select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
                          std::size_t end, bool holds_apart, bool prefetching, PairBatch& batch,
                          std::uint32_t* slot, PairSelection& out) noexcept {
-  if (prefetching)
-    by_eight<true>(c, p, begin, end, holds_apart, batch, slot, out);
-  else
-    by_eight<false>(c, p, begin, end, holds_apart, batch, slot, out);
+  return prefetching ? by_eight<true>(c, p, begin, end, holds_apart, batch, slot, out)
+                     : by_eight<false>(c, p, begin, end, holds_apart, batch, slot, out);
 }
 
 bool prefetch_pays(std::size_t n) noexcept {
@@ -168,14 +169,13 @@ bool prefetch_pays(std::size_t n) noexcept {
   return n * kBytesPerParticle > l2_bytes;
 }
 
-void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                     std::size_t end, bool holds_apart, const PeriodicXY& periodic,
-                     PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
+std::size_t select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                            std::size_t end, bool holds_apart, const PeriodicXY& periodic,
+                            PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
   if (!periodic.on() && avx512_available())
-    select_touching_by_eight(c, p, begin, end, holds_apart, prefetch_pays(p.size()), batch, slot,
-                             out);
-  else
-    select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
+    return select_touching_by_eight(c, p, begin, end, holds_apart, prefetch_pays(p.size()), batch,
+                                    slot, out);
+  return select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
 }
 
 } // namespace tamp::engine

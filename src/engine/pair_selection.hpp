@@ -27,23 +27,36 @@ struct PairSelection {
   std::uint32_t opened_slot[PairBatch::kCapacity];
 };
 
-// Candidates begin .. end-1 of c (out.touching + end - begin <= PairBatch::kCapacity): a candidate
-// touches where !(|x_j - x_i|^2 >= (r_i + r_j)^2) (so NaN counts as touching, as on the scalar
-// path), or, with `holds_apart` (a cohesive law), where it touched at the last evaluation. Appends
-// batch.dx .. dz (the nearest image in a periodic box), ri, rj and slot[] of the touching ones, in
-// order, after the out.touching already in the batch; lists the opened ones of this scan alone.
-void select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                     std::size_t end, bool holds_apart, const PeriodicXY& periodic,
-                     PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
+// Whether a scan may take eight more candidates: the batch and the opened list have room for
+// eight more each.
+constexpr bool has_room_for_eight(std::size_t touching, std::size_t opened) noexcept {
+  return touching + 8 <= PairBatch::kCapacity && opened + 8 <= PairBatch::kCapacity;
+}
+
+// Candidates from begin towards end of c, eight at a time from begin while has_room_for_eight()
+// (so the whole of a range of up to kCapacity - out.touching candidates); returns where the scan
+// stopped: end, or the first candidate it did not take. A candidate touches where
+// !(|x_j - x_i|^2 >= (r_i + r_j)^2) (so NaN counts as touching, as on the scalar path), or, with
+// `holds_apart` (a cohesive law), where it touched at the last evaluation. Appends batch.dx .. dz
+// (the nearest image in a periodic box), ri, rj and slot[] of the touching ones, in order, after
+// the out.touching already in the batch; lists the opened ones of this scan alone.
+//
+// One call fills a batch: the pair stage scanned a sparse bed in calls of 16 candidates (so as
+// not to overflow the batch), and those calls' own cost was a fifth of the scan there.
+std::size_t select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
+                            std::size_t end, bool holds_apart, const PeriodicXY& periodic,
+                            PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
 
 // The two ways of it, for the tests: one candidate at a time (any box), and eight at a time (no
 // periodic box; only where avx512_available(), engine/avx512.hpp).
-void select_touching_one_by_one(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                                std::size_t end, bool holds_apart, const PeriodicXY& periodic,
-                                PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
-void select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                              std::size_t end, bool holds_apart, bool prefetching, PairBatch& batch,
-                              std::uint32_t* slot, PairSelection& out) noexcept;
+std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStore& p,
+                                       std::size_t begin, std::size_t end, bool holds_apart,
+                                       const PeriodicXY& periodic, PairBatch& batch,
+                                       std::uint32_t* slot, PairSelection& out) noexcept;
+std::size_t select_touching_by_eight(const ContactStore& c, const ParticleStore& p,
+                                     std::size_t begin, std::size_t end, bool holds_apart,
+                                     bool prefetching, PairBatch& batch, std::uint32_t* slot,
+                                     PairSelection& out) noexcept;
 
 // Whether a bed of n particles is one to prefetch for: their data the pair stage reads and writes
 // (position, velocity, spin, mass, force, torque: 128 bytes each) exceed a core's L2 cache (as

@@ -11,6 +11,7 @@
 #include "engine/contact_geometry.hpp"
 #include "engine/deterministic_sum.hpp"
 #include "engine/integration_pass.hpp"
+#include "engine/parallel_region.hpp"
 
 namespace tamp::engine {
 
@@ -586,21 +587,23 @@ void World::advance() {
   const IntegrationStep how{dt, settings_.velocity_cap, closing, gravity_per_mass()};
   double vmax2 = 0.0;
   std::size_t capped = 0;
-#pragma omp parallel reduction(largest_drifts : drifts) reduction(max : vmax2) \
-    reduction(+ : capped) if (n >= kParallelMin)
-  {
-    // Each thread a range of whole eights (integration_pass.hpp takes eight at a time).
-    const std::size_t eights = (n + 7) / 8;
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t begin = std::min(n, eights * t / threads * 8);
-    const std::size_t end = std::min(n, eights * (t + 1) / threads * 8);
-    IntegrationTotals mine;
-    integrate_particles(arrays, how, begin, end, mine);
-    drifts.merge(mine.drifts);
-    vmax2 = fold_speed2(vmax2, mine.largest_v2);
-    capped += mine.capped;
-  }
+  // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
+  parallel_region(n >= kParallelMin ? omp_get_max_threads() : 1,
+                  [&](const std::size_t t, const std::size_t threads) {
+                    // Each thread a range of whole eights (integration_pass.hpp takes eight at a
+                    // time).
+                    const std::size_t eights = (n + 7) / 8;
+                    const std::size_t begin = std::min(n, eights * t / threads * 8);
+                    const std::size_t end = std::min(n, eights * (t + 1) / threads * 8);
+                    IntegrationTotals mine;
+                    integrate_particles(arrays, how, begin, end, mine);
+#pragma omp critical(tamp_particles_pass_totals)
+                    {
+                      drifts.merge(mine.drifts);
+                      vmax2 = fold_speed2(vmax2, mine.largest_v2);
+                      capped += mine.capped;
+                    }
+                  });
   if (closing) {
     max_speed2_ = vmax2;
     capped_ = capped;

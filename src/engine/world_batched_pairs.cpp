@@ -17,6 +17,7 @@
 #include "engine/pair_batch.hpp"
 #include "engine/pair_particles_gather.hpp"
 #include "engine/pair_selection.hpp"
+#include "engine/parallel_region.hpp"
 #include "engine/world.hpp"
 
 namespace tamp::engine {
@@ -219,16 +220,14 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
   const double dt = settings_.dt;
   const Vec3 g = gravity_per_mass(); // on the real mass
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
-  const std::size_t scan_block =
-      2 * touching_pairs_ < np ? PairBatch::kCapacity / 4 : PairBatch::kCapacity;
   std::size_t touching = 0;
   double worst = 0.0, scan_ticks = 0.0;
   const bool clock = time_stages_;
   const std::uint64_t call_start = clock ? stage_ticks() : 0;
-#pragma omp parallel num_threads(threads) reduction(+ : touching, scan_ticks) reduction(max : worst)
-  {
-    const auto t_count = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
+  parallel_region(threads, [&](const std::size_t t, const std::size_t t_count) {
+    std::size_t my_touching = 0;
+    double my_worst = 0.0, my_scan_ticks = 0.0;
 #pragma omp single
     if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
         c.result_rows() != ContactStore::ResultRows::listed)
@@ -250,33 +249,24 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
     double done = 0.0;
     for (std::size_t block = first_batch; block < end_batch; ++block)
       done += static_cast<double>(batch_work_[block]);
-    // In a sparse bed (fewer than half the candidates touching at the last evaluation: the
-    // tabulated law's die benchmark, a wide size distribution's), the candidates are scanned a
-    // quarter block at a time and their touching pairs gathered into the batch until the next
-    // scan might not fit: a batch per block of kCapacity candidates held 16 pairs on average
-    // there, and its kernels' passes and their last partial vector cost per batch. A dense bed
-    // (40 of 64 in the Hertz-Mindlin benchmark) keeps a batch per block: gathered, it ran slower.
-    // The pairs are evaluated and added in the same order either way: the same bits.
+    // Each batch takes the touching pairs of as many candidates as fill it (engine/
+    // pair_selection.hpp). The pairs are evaluated and added in candidate order whatever the
+    // batches: the same bits.
     const std::size_t range_end = std::min(np, end_batch * PairBatch::kCapacity);
     for (std::size_t next = first_batch * PairBatch::kCapacity; next < range_end;) {
       PairSelection selected;
       const std::uint64_t scan_start = clock ? stage_ticks() : 0;
-      while (next < range_end &&
-             selected.touching + std::min(scan_block, range_end - next) <= PairBatch::kCapacity) {
-        const std::size_t end = std::min(range_end, next + scan_block);
-        // Which pairs touch (engine/pair_selection.hpp); pairs that have just come apart are
-        // opened, their slots zeroed.
-        select_touching(c, p, next, end, cohesive, settings_.periodic, batch, slot, selected);
-        for (std::size_t o = 0; o < selected.opened; ++o) {
-          const std::uint32_t k = selected.opened_slot[o];
-          c.touching[k] = 0;
-          c.state.clear(k);
-          c.clear_results(k);
-        }
-        next = end;
+      // Which pairs touch; pairs that have just come apart are opened, their slots zeroed.
+      next = select_touching(c, p, next, range_end, cohesive, settings_.periodic, batch, slot,
+                             selected);
+      for (std::size_t o = 0; o < selected.opened; ++o) {
+        const std::uint32_t k = selected.opened_slot[o];
+        c.touching[k] = 0;
+        c.state.clear(k);
+        c.clear_results(k);
       }
       const std::size_t n = selected.touching;
-      if (clock) scan_ticks += static_cast<double>(stage_ticks() - scan_start);
+      if (clock) my_scan_ticks += static_cast<double>(stage_ticks() - scan_start);
       // The rest of the touching pairs' kinematics (and Hertz-Mindlin's springs: its State is
       // its spring), engine/pair_particles_gather.hpp.
       gather_pair_particles(c, p, slot, n, hm_kernel, batch);
@@ -294,7 +284,7 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
       // Store the results; add them to the particles this thread owns, in pair order.
       for (std::size_t q = 0; q < n; ++q) {
         const std::uint32_t k = slot[q], i = c.pairs[k].i, j = c.pairs[k].j;
-        worst = std::max(worst, batch.overlap_ratio[q]);
+        my_worst = std::max(my_worst, batch.overlap_ratio[q]);
         if (opened[q]) { // a cohesive contact pulled beyond its range: open, no force
           c.touching[k] = 0;
           c.state.clear(k);
@@ -323,10 +313,16 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
           p.torque[j] += tj;
         }
       }
-      touching += n - broken;
+      my_touching += n - broken;
     }
     thread_seconds_[t] += omp_get_wtime() - started;
     thread_work_[t] += done;
+#pragma omp critical(tamp_pair_stage_totals)
+    {
+      touching += my_touching;
+      worst = std::max(worst, my_worst);
+      scan_ticks += my_scan_ticks;
+    }
 #pragma omp barrier
     // The shared particles, as gather_forces() sums them: gravity, then every pair in order.
 #pragma omp for schedule(static)
@@ -336,7 +332,7 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
       p.force[i] = sums.force;
       p.torque[i] = sums.torque;
     }
-  }
+  });
   touching_pairs_ = touching;
   max_overlap_ratio_ = worst;
   if (clock) {

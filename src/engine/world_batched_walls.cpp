@@ -15,6 +15,7 @@
 #include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
+#include "engine/parallel_region.hpp"
 #include "engine/wall_selection.hpp"
 #include "engine/world.hpp"
 
@@ -76,8 +77,9 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
   const std::size_t count = wc.size();
   const std::size_t runs = (count + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   double worst = 0.0;
-#pragma omp parallel reduction(max : worst) if (count >= kParallelMin)
-  {
+  // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
+  parallel_region(count >= kParallelMin ? omp_get_max_threads() : 1, [&](std::size_t, std::size_t) {
+    double my_worst = 0.0;
     PairBatch& b = this_threads_batch();
     std::uint32_t entry[PairBatch::kCapacity];
     double stiffness[PairBatch::kCapacity];
@@ -85,11 +87,11 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
     for (std::size_t run = 0; run < runs; ++run) {
       const std::size_t end = std::min(count, (run + 1) * PairBatch::kCapacity);
       WallSelection selected;
-      selected.worst = worst;
+      selected.worst = my_worst;
       select_wall_touching(wall, wc, p, v_wall, run * PairBatch::kCapacity, end, b, entry,
                            selected);
       for (std::size_t o = 0; o < selected.opened; ++o) wc.open(selected.opened_entry[o]);
-      worst = selected.worst;
+      my_worst = selected.worst;
       const std::size_t n = selected.touching;
       b.size = n;
       for_law_alternative(model.law, [&](auto law) {
@@ -110,7 +112,9 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
         p.torque[i] += Vec3{b.tix[q], b.tiy[q], b.tiz[q]};
       }
     }
-  }
+#pragma omp critical(tamp_wall_stage_worst)
+    worst = std::max(worst, my_worst);
+  });
   return worst;
 }
 

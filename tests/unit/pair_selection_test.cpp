@@ -129,6 +129,58 @@ TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
   EXPECT_GT(opened_pairs, 0u);
 }
 
+TEST(PairSelection, AScanFillsTheBatchAndStopsWhereItIsFull) {
+  // The pair stage scans all of a thread's candidates, a batch at a time: each scan goes on,
+  // eight at a time, until the batch or the opened list might not hold eight more, and says
+  // where it stopped. Scans from there on take every candidate once, in order: the touching
+  // slots and the opened ones, concatenated, are those of the candidates taken one by one.
+  const PeriodicXY none;
+  for (const bool eight : {false, true}) {
+    if (eight && !avx512_available()) continue;
+    for (const unsigned seed : {5u, 6u}) {
+      const Scene s = scene(seed);
+      auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
+                      PairSelection& out) {
+        return eight ? select_touching_by_eight(s.c, s.p, begin, end, false, false, b, slot, out)
+                     : select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
+      };
+      std::vector<std::uint32_t> touching_one_by_one, opened_one_by_one;
+      for (std::size_t k = 0; k < s.c.size(); ++k) {
+        PairBatch b;
+        std::uint32_t slot[PairBatch::kCapacity];
+        PairSelection out;
+        EXPECT_EQ(scan(k, k + 1, b, slot, out), k + 1);
+        if (out.touching == 1) touching_one_by_one.push_back(slot[0]);
+        if (out.opened == 1) opened_one_by_one.push_back(out.opened_slot[0]);
+      }
+      std::vector<std::uint32_t> touching, opened;
+      std::size_t scans = 0, full = 0;
+      for (std::size_t next = 0; next < s.c.size(); ++scans) {
+        PairBatch b;
+        std::uint32_t slot[PairBatch::kCapacity];
+        PairSelection out;
+        const std::size_t stop = scan(next, s.c.size(), b, slot, out);
+        ASSERT_GT(stop, next);
+        ASSERT_LE(stop, s.c.size());
+        // Every eight from the scan's start, while there was room for eight more.
+        EXPECT_TRUE(stop == s.c.size() || (stop - next) % 8 == 0);
+        if (stop < s.c.size()) {
+          EXPECT_FALSE(has_room_for_eight(out.touching, out.opened));
+          ++full;
+        }
+        touching.insert(touching.end(), slot, slot + out.touching);
+        opened.insert(opened.end(), out.opened_slot, out.opened_slot + out.opened);
+        next = stop;
+      }
+      EXPECT_EQ(touching, touching_one_by_one);
+      EXPECT_EQ(opened, opened_one_by_one);
+      // The case was there: scans that filled their batch (780 candidates, a quarter touching).
+      EXPECT_GE(full, 2u);
+      EXPECT_EQ(full + 1, scans);
+    }
+  }
+}
+
 TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
   Scene s = scene(4);
   // A pair far apart that touched at the last evaluation: open, unless the law holds it.
