@@ -1,6 +1,7 @@
 #include "engine/pair_selection.hpp"
 
 #include "engine/avx512.hpp"
+#include "engine/position_radius_rows.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -75,46 +76,67 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
                      : one_by_one<false>(c, p, begin, end, periodic, batch, slot, out);
 }
 
-// Eight candidates per step: a pair (i, j) is one 64-bit lane, i in its low half. The positions
-// are gathered as the doubles at 3i, 3i+1 and 3i+2 of the Vec3 array. Masked lanes past `end`
-// read nothing.
+// Eight candidates per step: a pair (i, j) is one 64-bit word, i in its low half. Each end's
+// position and radius is one row of PositionRadiusRows, loaded whole (engine/position_radius_rows
+// .hpp says why); lanes past `end` take particle 0's rows, and their results are masked off.
 // (Two copies, with and without the prefetches: with a run-time test in the loop instead, the
 // scan without them kept half their cost, 0.97 s against 0.91 over the tabulated law's 5,000
 // steps.)
 namespace {
+// Rows a and b (PositionRadiusRows) in the low and high halves of a vector.
+[[gnu::target("avx512f")]] inline __m512d two_rows(const double* rows, std::uint64_t a,
+                                                   std::uint64_t b) noexcept {
+  constexpr std::size_t w = PositionRadiusRows::kWidth;
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(rows + w * a)),
+                            _mm256_load_pd(rows + w * b), 1);
+}
+
+// Four vectors of two rows each, pairs 2q and 2q+1 in v[q], into vectors of x, y, z and r of the
+// eight. Per 128-bit lane, unpacklo takes (x, z) and unpackhi (y, r) of two rows; a permute of
+// two such vectors puts their lanes in pair order.
+[[gnu::target("avx512f")]] inline void transpose_rows(const __m512d* v, __m512d& x, __m512d& y,
+                                                      __m512d& z, __m512d& r) noexcept {
+  // t0 = x0 x2 z0 z2 x1 x3 z1 z3, t1 = y0 y2 r0 r2 y1 y3 r1 r3 (and t2, t3 for pairs 4-7).
+  const __m512d t0 = _mm512_unpacklo_pd(v[0], v[1]), t1 = _mm512_unpackhi_pd(v[0], v[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(v[2], v[3]), t3 = _mm512_unpackhi_pd(v[2], v[3]);
+  const __m512i first = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);
+  const __m512i second = _mm512_set_epi64(15, 11, 14, 10, 7, 3, 6, 2);
+  x = _mm512_permutex2var_pd(t0, first, t2);
+  z = _mm512_permutex2var_pd(t0, second, t2);
+  y = _mm512_permutex2var_pd(t1, first, t3);
+  r = _mm512_permutex2var_pd(t1, second, t3);
+}
+
 template <bool kPrefetching>
-[[gnu::target("avx512f")]] std::size_t
-by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::size_t end,
-         bool holds_apart, PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
-  static_assert(sizeof(PairIndex) == 8 && sizeof(Vec3) == 3 * sizeof(double));
+[[gnu::target("avx512f")]] std::size_t by_eight(const ContactStore& c, const ParticleStore& p,
+                                                const double* rows, std::size_t begin,
+                                                std::size_t end, bool holds_apart, PairBatch& batch,
+                                                std::uint32_t* slot, PairSelection& out) noexcept {
+  static_assert(sizeof(PairIndex) == 8);
   const PairIndex* pairs = c.pairs.data();
-  const double* xs = &p.x.data()->x;
-  const double* radius = p.radius.data();
   const std::size_t ahead_end = c.size() > kLookahead ? c.size() - kLookahead : 0;
-  const __m512i low = _mm512_set1_epi64(0xffffffffLL);
-  const __m512d zero = _mm512_setzero_pd();
   const __m512i lane_index = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
   std::size_t n = out.touching, opened = 0, k = begin;
   for (; k < end && has_room_for_eight(n, opened); k += 8) {
     if constexpr (kPrefetching)
       for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
-        prefetch(p.x.data() + pairs[a + kLookahead].j);
+        prefetch(rows + PositionRadiusRows::kWidth * pairs[a + kLookahead].j);
     const std::size_t left = end - k;
     const __mmask8 lanes = first_lanes(left);
-    const __m512i ij = _mm512_maskz_loadu_epi64(lanes, pairs + k);
-    const __m512i i = _mm512_and_epi64(ij, low);
-    const __m512i j = _mm512_srli_epi64(ij, 32);
-    const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i, 1), i);
-    const __m512i j3 = _mm512_add_epi64(_mm512_slli_epi64(j, 1), j);
-    // (Spelled out: a lambda would not inherit the function's target.)
-    const __m512d dx = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, j3, xs, 8),
-                                     _mm512_mask_i64gather_pd(zero, lanes, i3, xs, 8));
-    const __m512d dy = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, j3, xs + 1, 8),
-                                     _mm512_mask_i64gather_pd(zero, lanes, i3, xs + 1, 8));
-    const __m512d dz = _mm512_sub_pd(_mm512_mask_i64gather_pd(zero, lanes, j3, xs + 2, 8),
-                                     _mm512_mask_i64gather_pd(zero, lanes, i3, xs + 2, 8));
-    const __m512d ri = _mm512_mask_i64gather_pd(zero, lanes, i, radius, 8);
-    const __m512d rj = _mm512_mask_i64gather_pd(zero, lanes, j, radius, 8);
+    // The eight pairs' rows, two to a vector (masked lanes: particle 0's), transposed.
+    alignas(64) std::uint64_t ij[8];
+    _mm512_store_si512(ij, _mm512_maskz_loadu_epi64(lanes, pairs + k));
+    __m512d ends_i[4], ends_j[4];
+    for (std::size_t q = 0; q < 4; ++q) {
+      const std::uint64_t a = ij[2 * q], b = ij[2 * q + 1];
+      ends_i[q] = two_rows(rows, a & 0xffffffffu, b & 0xffffffffu);
+      ends_j[q] = two_rows(rows, a >> 32, b >> 32);
+    }
+    __m512d xi, yi, zi, ri, xj, yj, zj, rj;
+    transpose_rows(ends_i, xi, yi, zi, ri);
+    transpose_rows(ends_j, xj, yj, zj, rj);
+    const __m512d dx = _mm512_sub_pd(xj, xi), dy = _mm512_sub_pd(yj, yi);
+    const __m512d dz = _mm512_sub_pd(zj, zi);
     // norm2 as dot(): (dx dx + dy dy) + dz dz; no fused multiply-adds (-ffp-contract=off).
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                      _mm512_mul_pd(dz, dz));
@@ -152,11 +174,11 @@ by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin, std::
 } // namespace
 
 [[gnu::target("avx512f")]] std::size_t
-select_touching_by_eight(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                         std::size_t end, bool holds_apart, bool prefetching, PairBatch& batch,
-                         std::uint32_t* slot, PairSelection& out) noexcept {
-  return prefetching ? by_eight<true>(c, p, begin, end, holds_apart, batch, slot, out)
-                     : by_eight<false>(c, p, begin, end, holds_apart, batch, slot, out);
+select_touching_by_eight(const ContactStore& c, const ParticleStore& p, const double* rows,
+                         std::size_t begin, std::size_t end, bool holds_apart, bool prefetching,
+                         PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
+  return prefetching ? by_eight<true>(c, p, rows, begin, end, holds_apart, batch, slot, out)
+                     : by_eight<false>(c, p, rows, begin, end, holds_apart, batch, slot, out);
 }
 
 bool prefetch_pays(std::size_t n) noexcept {
@@ -169,12 +191,13 @@ bool prefetch_pays(std::size_t n) noexcept {
   return n * kBytesPerParticle > l2_bytes;
 }
 
-std::size_t select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                            std::size_t end, bool holds_apart, const PeriodicXY& periodic,
-                            PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
+std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,
+                            std::size_t begin, std::size_t end, bool holds_apart,
+                            const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
+                            PairSelection& out) noexcept {
   if (!periodic.on() && avx512_available())
-    return select_touching_by_eight(c, p, begin, end, holds_apart, prefetch_pays(p.size()), batch,
-                                    slot, out);
+    return select_touching_by_eight(c, p, rows, begin, end, holds_apart, prefetch_pays(p.size()),
+                                    batch, slot, out);
   return select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
 }
 

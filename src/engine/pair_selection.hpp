@@ -2,7 +2,8 @@
 // The scan that starts each batch of the batched pair stage (World::compute_pair_forces_batched):
 // which candidate pairs of a block touch. Their separations, radii and slots go into the batch;
 // the pairs that touched at the last evaluation and no longer do are listed, for the caller to
-// open. With AVX-512 it takes eight candidates at a time (gathers, a compare, a compress), with
+// open. With AVX-512 it takes eight candidates at a time (loads of the ends' rows of position
+// and radius, a transpose, a compare, a compress), with
 // the same operations in the same order, so the same selection and the same bits. In a bed whose
 // particles' data outgrow a core's L2 cache it prefetches what comes next: the positions of the
 // candidates one batch ahead, and the velocities, spins, masses, forces and torques of each
@@ -43,9 +44,12 @@ constexpr bool has_room_for_eight(std::size_t touching, std::size_t opened) noex
 //
 // One call fills a batch: the pair stage scanned a sparse bed in calls of 16 candidates (so as
 // not to overflow the batch), and those calls' own cost was a fifth of the scan there.
-std::size_t select_touching(const ContactStore& c, const ParticleStore& p, std::size_t begin,
-                            std::size_t end, bool holds_apart, const PeriodicXY& periodic,
-                            PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept;
+// `rows`: the particles' PositionRadiusRows (engine/position_radius_rows.hpp), as p holds them
+// now; read eight at a time only.
+std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,
+                            std::size_t begin, std::size_t end, bool holds_apart,
+                            const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
+                            PairSelection& out) noexcept;
 
 // The two ways of it, for the tests: one candidate at a time (any box), and eight at a time (no
 // periodic box; only where avx512_available(), engine/avx512.hpp).
@@ -54,9 +58,9 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
                                        const PeriodicXY& periodic, PairBatch& batch,
                                        std::uint32_t* slot, PairSelection& out) noexcept;
 std::size_t select_touching_by_eight(const ContactStore& c, const ParticleStore& p,
-                                     std::size_t begin, std::size_t end, bool holds_apart,
-                                     bool prefetching, PairBatch& batch, std::uint32_t* slot,
-                                     PairSelection& out) noexcept;
+                                     const double* rows, std::size_t begin, std::size_t end,
+                                     bool holds_apart, bool prefetching, PairBatch& batch,
+                                     std::uint32_t* slot, PairSelection& out) noexcept;
 
 // Whether a bed of n particles is one to prefetch for: their data the pair stage reads and writes
 // (position, velocity, spin, mass, force, torque: 128 bytes each) exceed a core's L2 cache (as

@@ -11,6 +11,7 @@
 #include "engine/largest_drifts.hpp"
 #include "engine/neighbour_search.hpp"
 #include "engine/particle_store.hpp"
+#include "engine/position_radius_rows.hpp"
 #include "engine/rigid_bodies.hpp"
 #include "engine/stage_clock.hpp"
 #include "engine/two_skin_search.hpp"
@@ -228,6 +229,7 @@ private:
   // batched pair stage that follows it (which then skips its own pass that sets them); taken
   // and cleared by the compute_forces() that follows.
   bool forces_preset_ = false;
+  PositionRadiusRows position_radius_; // the batched pair stage's copy, for its scan
   // Each particle's dt/2 / m and dt/2 / I for the kicks, computed once instead of at every half
   // kick (four divisions per particle were half the integration's time), and again when particles
   // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).

@@ -23,6 +23,10 @@
 namespace tamp::engine {
 
 namespace {
+// The rows of position and radius are copied in blocks of this many particles, one per thread
+// at a time.
+constexpr std::size_t kRowsBlock = 256;
+
 // A law whose normal part runs batched (engine/normal_batch.hpp), for the batch's contacts: the
 // spring (the State's first three words) and the history values at the given byte offsets of the
 // State into the batch, `normal_part()`, and the history values back (the springs are stored
@@ -219,6 +223,7 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
   const std::size_t batches = (np + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   const double dt = settings_.dt;
   const Vec3 g = gravity_per_mass(); // on the real mass
+  position_radius_.resize(n_particles);
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
   std::size_t touching = 0;
   double worst = 0.0, scan_ticks = 0.0;
@@ -232,7 +237,11 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
     if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
         c.result_rows() != ContactStore::ResultRows::listed)
       mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
-    // (the barrier at the end of `single`: every thread sees the marks)
+      // (the barrier at the end of `single`: every thread sees the marks)
+      // The scan's rows of position and radius (engine/position_radius_rows.hpp).
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < n_particles; b += kRowsBlock)
+      position_radius_.copy(p, b, std::min(n_particles, b + kRowsBlock));
     if (!forces_preset) { // (set by the step's particles' pass: World::advance)
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n_particles; ++i)
@@ -257,8 +266,8 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
       PairSelection selected;
       const std::uint64_t scan_start = clock ? stage_ticks() : 0;
       // Which pairs touch; pairs that have just come apart are opened, their slots zeroed.
-      next = select_touching(c, p, next, range_end, cohesive, settings_.periodic, batch, slot,
-                             selected);
+      next = select_touching(c, p, position_radius_.data(), next, range_end, cohesive,
+                             settings_.periodic, batch, slot, selected);
       for (std::size_t o = 0; o < selected.opened; ++o) {
         const std::uint32_t k = selected.opened_slot[o];
         c.touching[k] = 0;

@@ -1,7 +1,9 @@
 #pragma once
 // Drives one contact law along a prescribed overlap path or through a head-on collision, for the
 // law unit tests. The law is called exactly as the engine calls it: evaluate() with the committed
-// state, the returned state committed.
+// state, the returned state committed. (evaluate() unqualified: found by argument-dependent
+// lookup where the template is used, so a law's header may come after this one, as it may in the
+// tests' unity batches.)
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -40,7 +42,7 @@ State drive(const Params& p, State s, const std::vector<double>& targets, double
       }
       contact::Kinematics k = base;
       k.overlap = d;
-      const auto [force, next] = contact::evaluate(p, s, k);
+      const auto [force, next] = evaluate(p, s, k);
       s = next;
       visit(d, force.normal, s);
     }
@@ -58,8 +60,8 @@ std::pair<double, double> swap_residual(const Params& p, const State& s,
   kj.v_tangential = -k.v_tangential;
   State sj = s;
   sj.xi = -s.xi;
-  const auto a = contact::evaluate(p, s, k).first;
-  const auto c = contact::evaluate(p, sj, kj).first;
+  const auto a = evaluate(p, s, k).first;
+  const auto c = evaluate(p, sj, kj).first;
   const Vec3 on_j = a.normal * k.normal + a.tangential;
   const Vec3 on_i = c.normal * kj.normal + c.tangential;
   return {norm(on_j + on_i), norm(on_j)};
@@ -79,7 +81,7 @@ double restitution(const Params& p, contact::Kinematics base, double v0) {
     if (d > 0.0) {
       touched = true;
       base.overlap = d, base.overlap_rate = v;
-      const auto [force, next] = contact::evaluate(p, s, base);
+      const auto [force, next] = evaluate(p, s, base);
       f = force.normal, s = next;
     }
     a = -f / base.m_eff;

@@ -11,6 +11,7 @@
 
 #include "engine/avx512.hpp"
 #include "engine/pair_selection.hpp"
+#include "engine/position_radius_rows.hpp"
 #include "support/vector_state.hpp"
 
 namespace tamp_tests::unit_pair_selection_test {
@@ -24,6 +25,7 @@ namespace {
 struct Scene {
   ParticleStore p;
   ContactStore c;
+  PositionRadiusRows rows; // of p, for the scan eight at a time
 };
 
 // 40 spheres of radii 0.5-1.5 in a 6 x 6 x 6 box (about half the candidates touch), every pair a
@@ -42,6 +44,8 @@ Scene scene(unsigned seed) {
     for (std::uint32_t j = i + 1; j < n; ++j) pairs.push_back({i, j});
   s.c.rebuild(pairs, n);
   for (std::size_t k = 0; k < s.c.size(); ++k) s.c.touching[k] = u(rng) < 0.33 ? 1 : 0;
+  s.rows.resize(n);
+  s.rows.copy(s.p, 0, n);
   return s;
 }
 
@@ -74,8 +78,8 @@ TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
           PairSelection a, b;
           select_touching_one_by_one(s.c, s.p, begin, begin + length, holds_apart, none, ba, sa, a);
           // (with the prefetches in every other block: they change nothing)
-          select_touching_by_eight(s.c, s.p, begin, begin + length, holds_apart, begin % 2 == 0, bb,
-                                   sb, b);
+          select_touching_by_eight(s.c, s.p, s.rows.data(), begin, begin + length, holds_apart,
+                                   begin % 2 == 0, bb, sb, b);
           EXPECT_TRUE(upper_vector_state_clean());
           expect_same(a, ba, sa, b, bb, sb);
           selected += a.touching, opened += a.opened;
@@ -100,7 +104,7 @@ TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
     auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                     PairSelection& out) {
       if (eight)
-        select_touching_by_eight(s.c, s.p, begin, end, false, true, b, slot, out);
+        select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, true, b, slot, out);
       else
         select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
     };
@@ -141,7 +145,8 @@ TEST(PairSelection, AScanFillsTheBatchAndStopsWhereItIsFull) {
       const Scene s = scene(seed);
       auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                       PairSelection& out) {
-        return eight ? select_touching_by_eight(s.c, s.p, begin, end, false, false, b, slot, out)
+        return eight ? select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, false,
+                                                b, slot, out)
                      : select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
       };
       std::vector<std::uint32_t> touching_one_by_one, opened_one_by_one;
@@ -195,7 +200,8 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
       std::uint32_t slot[PairBatch::kCapacity];
       PairSelection out;
       if (eight)
-        select_touching_by_eight(s.c, s.p, k, k + 1, holds_apart, false, b, slot, out);
+        select_touching_by_eight(s.c, s.p, s.rows.data(), k, k + 1, holds_apart, false, b, slot,
+                                 out);
       else
         select_touching_one_by_one(s.c, s.p, k, k + 1, holds_apart, none, b, slot, out);
       EXPECT_EQ(out.touching, holds_apart ? 1u : 0u);
