@@ -83,30 +83,6 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
 // scan without them kept half their cost, 0.97 s against 0.91 over the tabulated law's 5,000
 // steps.)
 namespace {
-// Rows a and b (PositionRadiusRows) in the low and high halves of a vector.
-[[gnu::target("avx512f")]] inline __m512d two_rows(const double* rows, std::uint64_t a,
-                                                   std::uint64_t b) noexcept {
-  constexpr std::size_t w = PositionRadiusRows::kWidth;
-  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(rows + w * a)),
-                            _mm256_load_pd(rows + w * b), 1);
-}
-
-// Four vectors of two rows each, pairs 2q and 2q+1 in v[q], into vectors of x, y, z and r of the
-// eight. Per 128-bit lane, unpacklo takes (x, z) and unpackhi (y, r) of two rows; a permute of
-// two such vectors puts their lanes in pair order.
-[[gnu::target("avx512f")]] inline void transpose_rows(const __m512d* v, __m512d& x, __m512d& y,
-                                                      __m512d& z, __m512d& r) noexcept {
-  // t0 = x0 x2 z0 z2 x1 x3 z1 z3, t1 = y0 y2 r0 r2 y1 y3 r1 r3 (and t2, t3 for pairs 4-7).
-  const __m512d t0 = _mm512_unpacklo_pd(v[0], v[1]), t1 = _mm512_unpackhi_pd(v[0], v[1]);
-  const __m512d t2 = _mm512_unpacklo_pd(v[2], v[3]), t3 = _mm512_unpackhi_pd(v[2], v[3]);
-  const __m512i first = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);
-  const __m512i second = _mm512_set_epi64(15, 11, 14, 10, 7, 3, 6, 2);
-  x = _mm512_permutex2var_pd(t0, first, t2);
-  z = _mm512_permutex2var_pd(t0, second, t2);
-  y = _mm512_permutex2var_pd(t1, first, t3);
-  r = _mm512_permutex2var_pd(t1, second, t3);
-}
-
 template <bool kPrefetching>
 [[gnu::target("avx512f")]] std::size_t by_eight(const ContactStore& c, const ParticleStore& p,
                                                 const double* rows, std::size_t begin,

@@ -6,6 +6,7 @@
 
 #include "engine/avx512.hpp"
 #include "engine/contact_geometry.hpp"
+#include "engine/position_radius_rows.hpp"
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design, and masked off.
@@ -56,11 +57,11 @@ namespace {
 // in their order (no fused multiply-adds: -ffp-contract=off; negation as a sign flip).
 [[gnu::target("avx512f")]] void
 select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                              const Vec3& v_wall, std::size_t begin, std::size_t end, PairBatch& b,
-                              std::uint32_t* entry, WallSelection& out) noexcept {
+                              const double* rows, const Vec3& v_wall, std::size_t begin,
+                              std::size_t end, PairBatch& b, std::uint32_t* entry,
+                              WallSelection& out) noexcept {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
   const std::uint32_t* particle = wc.particle.data();
-  const double* xs = &p.x.data()->x;
   const double* vs = &p.v.data()->x;
   const double* ws = &p.omega.data()->x;
   const bool cylinder = wall.shape == WallShape::cylinder_inner;
@@ -86,10 +87,13 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
     const __m512i i = _mm512_cvtepu32_epi64(_mm512_castsi512_si256(
         _mm512_maskz_loadu_epi32(static_cast<__mmask16>(lanes), particle + k)));
     const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i, 1), i);
-    const __m512d x = _mm512_mask_i64gather_pd(zero, lanes, i3, xs, 8);
-    const __m512d y = _mm512_mask_i64gather_pd(zero, lanes, i3, xs + 1, 8);
-    const __m512d z = _mm512_mask_i64gather_pd(zero, lanes, i3, xs + 2, 8);
-    const __m512d r = _mm512_mask_i64gather_pd(zero, lanes, i, p.radius.data(), 8);
+    // The eight particles' rows of position and radius (masked lanes: particle 0's).
+    alignas(64) std::uint64_t slots[8];
+    _mm512_store_si512(slots, i);
+    __m512d two[4];
+    for (std::size_t q = 0; q < 4; ++q) two[q] = two_rows(rows, slots[2 * q], slots[2 * q + 1]);
+    __m512d x, y, z, r;
+    transpose_rows(two, x, y, z, r);
     __m512d overlap, nx, ny, nz;
     __mmask8 now;
     if (cylinder) {
@@ -183,10 +187,11 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
 }
 
 void select_wall_touching(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                          const Vec3& v_wall, std::size_t begin, std::size_t end, PairBatch& batch,
-                          std::uint32_t* entry, WallSelection& out) noexcept {
+                          const double* rows, const Vec3& v_wall, std::size_t begin,
+                          std::size_t end, PairBatch& batch, std::uint32_t* entry,
+                          WallSelection& out) noexcept {
   if (avx512_available())
-    select_wall_touching_by_eight(wall, wc, p, v_wall, begin, end, batch, entry, out);
+    select_wall_touching_by_eight(wall, wc, p, rows, v_wall, begin, end, batch, entry, out);
   else
     select_wall_touching_one_by_one(wall, wc, p, v_wall, begin, end, batch, entry, out);
 }

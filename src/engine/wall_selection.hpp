@@ -3,7 +3,8 @@
 // which of a run of the wall's entries touch it (engine/wall.hpp's wall_gap), and for those the
 // sphere-wall kinematics (engine/contact_geometry.hpp's sphere_wall) into the batch; the entries
 // that touched at the last evaluation and no longer do are listed, for the caller to open. With
-// AVX-512 it takes eight entries at a time (gathers, the gap and the kinematics, a compress),
+// AVX-512 it takes eight entries at a time (the rows of position and radius, gathers of the
+// touching ones' velocities, the gap and the kinematics, a compress),
 // with the same operations in the same order, so the same bits: the scalar scan, a square root,
 // two divisions and a branch the die wall's entries took at random (a third of them touch), was
 // most of the walls' time, and the walls a sixth of a wide size distribution's press. Eight
@@ -31,9 +32,12 @@ struct WallSelection {
 // kernels read (overlap, overlap_rate, nx .. nz, vtx .. vtz, r_eff, m_eff, aix .. aiz, ri,
 // inertia_i, wix .. wiz; the particle is body i, the wall body j with R and m infinite) and its
 // entry; lists the opened ones.
+// `rows`: the particles' PositionRadiusRows (engine/position_radius_rows.hpp), as p holds them
+// now; read eight at a time only.
 void select_wall_touching(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                          const Vec3& v_wall, std::size_t begin, std::size_t end, PairBatch& batch,
-                          std::uint32_t* entry, WallSelection& out) noexcept;
+                          const double* rows, const Vec3& v_wall, std::size_t begin,
+                          std::size_t end, PairBatch& batch, std::uint32_t* entry,
+                          WallSelection& out) noexcept;
 
 // The two ways of it, for the tests: one entry at a time, and eight at a time (only where
 // avx512_available(), engine/avx512.hpp).
@@ -42,8 +46,8 @@ void select_wall_touching_one_by_one(const Wall& wall, const WallContacts& wc,
                                      std::size_t end, PairBatch& batch, std::uint32_t* entry,
                                      WallSelection& out) noexcept;
 void select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                                   const Vec3& v_wall, std::size_t begin, std::size_t end,
-                                   PairBatch& batch, std::uint32_t* entry,
+                                   const double* rows, const Vec3& v_wall, std::size_t begin,
+                                   std::size_t end, PairBatch& batch, std::uint32_t* entry,
                                    WallSelection& out) noexcept;
 
 } // namespace tamp::engine

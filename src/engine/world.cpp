@@ -516,6 +516,7 @@ void World::compute_forces() {
   if (!drift_checked_ && !rebuild_pending_) drifts_ = drifts_since_build();
   drift_checked_ = false;
   const bool rebuild = rebuild_pending_ || drifts_.exceed(settings_.skin);
+  position_radius_current_ = false;
   if (rebuild) {
     const StageTimer timer(time_stages_, stage_seconds_.neighbours);
     rebuild_neighbours();
@@ -533,6 +534,15 @@ void World::compute_forces() {
   compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
   gather_body_forces();
   forces_valid_ = true;
+}
+
+const double* World::position_radius_rows() {
+  if (!position_radius_current_) {
+    position_radius_.resize(particles.size());
+    position_radius_.copy(particles, 0, particles.size());
+    position_radius_current_ = true;
+  }
+  return position_radius_.data();
 }
 
 void World::refresh_kicks() {

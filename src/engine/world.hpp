@@ -229,7 +229,13 @@ private:
   // batched pair stage that follows it (which then skips its own pass that sets them); taken
   // and cleared by the compute_forces() that follows.
   bool forces_preset_ = false;
-  PositionRadiusRows position_radius_; // the batched pair stage's copy, for its scan
+  // The particles' rows of position and radius for the batched stages' scans, copied by the
+  // batched pair stage (in its parallel region) or else by position_radius_rows(); current
+  // until the next compute_forces() (the positions do not move within it). (Written by step()'s
+  // particles' pass instead, as it moves them, they cost that pass what the copy costs: tried.)
+  PositionRadiusRows position_radius_;
+  bool position_radius_current_ = false;
+  const double* position_radius_rows();
   // Each particle's dt/2 / m and dt/2 / I for the kicks, computed once instead of at every half
   // kick (four divisions per particle were half the integration's time), and again when particles
   // are added, removed or re-ordered or a checkpoint is read (dt is fixed for the World's life).

@@ -342,6 +342,7 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
       p.torque[i] = sums.torque;
     }
   });
+  position_radius_current_ = true; // (copied in the region above)
   touching_pairs_ = touching;
   max_overlap_ratio_ = worst;
   if (clock) {

@@ -77,6 +77,7 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
   const std::size_t count = wc.size();
   const std::size_t runs = (count + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   double worst = 0.0;
+  const double* rows = position_radius_rows();
   // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
   parallel_region(count >= kParallelMin ? omp_get_max_threads() : 1, [&](std::size_t, std::size_t) {
     double my_worst = 0.0;
@@ -88,7 +89,7 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
       const std::size_t end = std::min(count, (run + 1) * PairBatch::kCapacity);
       WallSelection selected;
       selected.worst = my_worst;
-      select_wall_touching(wall, wc, p, v_wall, run * PairBatch::kCapacity, end, b, entry,
+      select_wall_touching(wall, wc, p, rows, v_wall, run * PairBatch::kCapacity, end, b, entry,
                            selected);
       for (std::size_t o = 0; o < selected.opened; ++o) wc.open(selected.opened_entry[o]);
       my_worst = selected.worst;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/avx512.hpp"
+#include "engine/position_radius_rows.hpp"
 #include "engine/wall_selection.hpp"
 #include "support/same_bits.hpp"
 #include "support/vector_state.hpp"
@@ -28,6 +29,7 @@ struct Scene {
   Wall wall;
   ParticleStore p;
   WallContacts wc;
+  PositionRadiusRows rows; // of p, for the scan eight at a time
 };
 
 // A die of radius 1 (rim at z = 1.5), a punch face at z = 0.2 facing up with a disc of radius
@@ -79,6 +81,8 @@ Scene scene(WallShape shape, bool bounded, unsigned seed) {
     s.wc.particle.push_back(i);
     s.wc.touching.push_back(u(rng) < 0.33 ? 1 : 0);
   }
+  s.rows.resize(n);
+  s.rows.copy(s.p, 0, n);
   return s;
 }
 
@@ -123,8 +127,8 @@ TEST(WallSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
             a.worst = b.worst = 1e-3;
             select_wall_touching_one_by_one(s.wall, s.wc, s.p, v_wall, begin, begin + length, ba,
                                             ea, a);
-            select_wall_touching_by_eight(s.wall, s.wc, s.p, v_wall, begin, begin + length, bb, eb,
-                                          b);
+            select_wall_touching_by_eight(s.wall, s.wc, s.p, s.rows.data(), v_wall, begin,
+                                          begin + length, bb, eb, b);
             EXPECT_TRUE(upper_vector_state_clean());
             expect_same(a, ba, ea, b, bb, eb);
             selected += a.touching - 3, opened += a.opened;
@@ -145,7 +149,7 @@ TEST(WallSelection, TheRimAndTheAxisAreMet) {
   PairBatch b;
   std::uint32_t entry[PairBatch::kCapacity];
   WallSelection out;
-  select_wall_touching(s.wall, s.wc, s.p, {}, 0, s.wc.size(), b, entry, out);
+  select_wall_touching(s.wall, s.wc, s.p, s.rows.data(), {}, 0, s.wc.size(), b, entry, out);
   bool axis = false, rim = false;
   for (std::size_t q = 0; q < out.touching; ++q) {
     const std::uint32_t i = s.wc.particle[entry[q]];
