@@ -158,13 +158,13 @@ select_touching_by_eight(const ContactStore& c, const ParticleStore& p, const do
 }
 
 bool prefetch_pays(std::size_t n) noexcept {
-  static const std::size_t l2_bytes = [] {
-    const long reported = sysconf(_SC_LEVEL2_CACHE_SIZE);
-    return reported > 0 ? static_cast<std::size_t>(reported) : std::size_t{1} << 20;
+  static const std::size_t l3_bytes = [] {
+    const long reported = sysconf(_SC_LEVEL3_CACHE_SIZE);
+    return reported > 0 ? static_cast<std::size_t>(reported) : std::size_t{8} << 20;
   }();
-  // x, v, omega, force and torque, and the mass: 128 bytes.
-  constexpr std::size_t kBytesPerParticle = 5 * sizeof(Vec3) + sizeof(double);
-  return n * kBytesPerParticle > l2_bytes;
+  // x, v, omega, force and torque, the mass, and the row of position and radius: 160 bytes.
+  constexpr std::size_t kBytesPerParticle = 5 * sizeof(Vec3) + sizeof(double) + 4 * sizeof(double);
+  return n * kBytesPerParticle > l3_bytes;
 }
 
 std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,

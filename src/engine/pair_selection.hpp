@@ -5,14 +5,17 @@
 // open. With AVX-512 it takes eight candidates at a time (loads of the ends' rows of position
 // and radius, a transpose, a compare, a compress), with
 // the same operations in the same order, so the same selection and the same bits. In a bed whose
-// particles' data outgrow a core's L2 cache it prefetches what comes next: the positions of the
+// particles' data outgrow the last-level cache it prefetches what comes next: the rows of the
 // candidates one batch ahead, and the velocities, spins, masses, forces and torques of each
-// touching pair's second particle, which the batch reads and writes next (on the AMD host of
-// 2026-12-17: 200k -10 % of its run, 50k on two threads -5 to -15 %). In a bed that fits, the
-// prefetches are work for nothing: on the Intel host of 2026-12-21 (2 MiB of L2 per core) they
-// cost the 10k bed's scan 13 % and the tabulated law's whole run 2-3 %, and gained nothing at
-// 50k or 200k within the noise. Without AVX-512, and in a periodic box, it is the loop it was,
-// one candidate at a time.
+// touching pair's second particle, which the batch reads and writes next. Measured:
+// - the AMD host of 2026-12-17 (the positions gathered then): 200k -10 % of its run, 50k on two
+//   threads -5 to -15 %, with the rule "beyond the L2 cache";
+// - the Intel host of 2026-12-21 (2 MiB of L2, 300 MiB of L3): they cost the 10k bed's scan 13 %
+//   and the tabulated law's whole run 2-3 %, and gained nothing at 50k or 200k within the noise;
+// - the AMD host of 2026-12-21 evening (Zen 5, 1 MiB of L2; the rows): they cost the 10k
+//   benchmark 5 % and the 50k one 4-7 % on one thread and on two.
+// So the rule is now the last-level cache (as the system reports it: 8 MiB where it does not).
+// Without AVX-512, and in a periodic box, it is the loop it was, one candidate at a time.
 #include <cstddef>
 #include <cstdint>
 
@@ -63,8 +66,8 @@ std::size_t select_touching_by_eight(const ContactStore& c, const ParticleStore&
                                      std::uint32_t* slot, PairSelection& out) noexcept;
 
 // Whether a bed of n particles is one to prefetch for: their data the pair stage reads and writes
-// (position, velocity, spin, mass, force, torque: 128 bytes each) exceed a core's L2 cache (as
-// the system reports it; 1 MiB where it does not).
+// (position, velocity, spin, mass, force, torque and the row of position and radius: 160 bytes
+// each) exceed the L3 cache (as the system reports it; 8 MiB where it does not).
 bool prefetch_pays(std::size_t n) noexcept;
 
 } // namespace tamp::engine

@@ -210,9 +210,9 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
   }
 }
 
-TEST(PairSelection, PrefetchesOnlyForABedBeyondTheL2Cache) {
-  // 128 bytes a particle: a bed of a few thousand fits any L2 cache of this century, 10 million
-  // (1.28 GB) none.
+TEST(PairSelection, PrefetchesOnlyForABedBeyondTheL3Cache) {
+  // 160 bytes a particle: a bed of a thousand fits any L3 cache of this century, 10 million
+  // (1.6 GB) none.
   EXPECT_FALSE(prefetch_pays(1000));
   EXPECT_TRUE(prefetch_pays(10'000'000));
   EXPECT_FALSE(prefetch_pays(0));
