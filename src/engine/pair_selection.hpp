@@ -48,7 +48,7 @@ constexpr bool has_room_for_eight(std::size_t touching, std::size_t opened) noex
 // One call fills a batch: the pair stage scanned a sparse bed in calls of 16 candidates (so as
 // not to overflow the batch), and those calls' own cost was a fifth of the scan there.
 // `rows`: the particles' PositionRadiusRows (engine/position_radius_rows.hpp), as p holds them
-// now; read eight at a time only.
+// now; read eight at a time only (it may be null where avx512_available() is not).
 std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,
                             std::size_t begin, std::size_t end, bool holds_apart,
                             const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,

@@ -18,8 +18,9 @@ namespace tamp::engine {
 // Runs body(t, threads) on each thread t of `threads`: in an OpenMP parallel region where threads
 // is above one, on the calling thread otherwise. The body's worksharing constructs are orphaned
 // (they are in the body's function, not lexically in the region), so they serve both ways.
-// Reductions are the caller's: each thread writes its own slot of an array sized `threads`,
-// summed after the region in thread order.
+// Reductions are the caller's: each thread folds its own totals into the caller's in a named
+// `critical` at the body's end (an uncontended lock on one thread; max, integer sums and the
+// stage timers only, which no order changes).
 template <class Body> void parallel_region(int threads, const Body& body) {
   if (threads <= 1) {
     body(std::size_t{0}, std::size_t{1});

@@ -33,7 +33,7 @@ struct WallSelection {
 // inertia_i, wix .. wiz; the particle is body i, the wall body j with R and m infinite) and its
 // entry; lists the opened ones.
 // `rows`: the particles' PositionRadiusRows (engine/position_radius_rows.hpp), as p holds them
-// now; read eight at a time only.
+// now; read eight at a time only (it may be null where avx512_available() is not).
 void select_wall_touching(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
                           const double* rows, const Vec3& v_wall, std::size_t begin,
                           std::size_t end, PairBatch& batch, std::uint32_t* entry,

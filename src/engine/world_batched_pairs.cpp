@@ -12,6 +12,7 @@
 
 #include "contact/rolling/constant_torque.hpp"
 
+#include "engine/avx512.hpp"
 #include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
@@ -223,7 +224,9 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
   const std::size_t batches = (np + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   const double dt = settings_.dt;
   const Vec3 g = gravity_per_mass(); // on the real mass
-  position_radius_.resize(n_particles);
+  // The rows serve the scans eight at a time only (the walls' too, which follow).
+  const bool rows = avx512_available();
+  if (rows) position_radius_.resize(n_particles);
   const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
   std::size_t touching = 0;
   double worst = 0.0, scan_ticks = 0.0;
@@ -234,14 +237,16 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
     std::size_t my_touching = 0;
     double my_worst = 0.0, my_scan_ticks = 0.0;
 #pragma omp single
-    if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
-        c.result_rows() != ContactStore::ResultRows::listed)
-      mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
-      // (the barrier at the end of `single`: every thread sees the marks)
-      // The scan's rows of position and radius (engine/position_radius_rows.hpp).
+    {
+      if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
+          c.result_rows() != ContactStore::ResultRows::listed)
+        mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
+    }           // (the barrier at the end of `single`: every thread sees the marks)
+    if (rows) { // the scans' rows of position and radius (engine/position_radius_rows.hpp)
 #pragma omp for schedule(static)
-    for (std::size_t b = 0; b < n_particles; b += kRowsBlock)
-      position_radius_.copy(p, b, std::min(n_particles, b + kRowsBlock));
+      for (std::size_t b = 0; b < n_particles; b += kRowsBlock)
+        position_radius_.copy(p, b, std::min(n_particles, b + kRowsBlock));
+    }
     if (!forces_preset) { // (set by the step's particles' pass: World::advance)
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n_particles; ++i)
@@ -342,7 +347,7 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
       p.torque[i] = sums.torque;
     }
   });
-  position_radius_current_ = true; // (copied in the region above)
+  position_radius_current_ = rows; // (copied in the region above)
   touching_pairs_ = touching;
   max_overlap_ratio_ = worst;
   if (clock) {

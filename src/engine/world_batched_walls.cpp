@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "engine/avx512.hpp"
 #include "engine/law_in_batch.hpp"
 #include "engine/normal_batch.hpp"
 #include "engine/pair_batch.hpp"
@@ -77,7 +78,7 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
   const std::size_t count = wc.size();
   const std::size_t runs = (count + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   double worst = 0.0;
-  const double* rows = position_radius_rows();
+  const double* rows = avx512_available() ? position_radius_rows() : nullptr; // (eight at a time)
   // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
   parallel_region(count >= kParallelMin ? omp_get_max_threads() : 1, [&](std::size_t, std::size_t) {
     double my_worst = 0.0;
