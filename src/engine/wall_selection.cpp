@@ -17,17 +17,19 @@
 namespace tamp::engine {
 
 void select_wall_touching_one_by_one(const Wall& wall, const WallContacts& wc,
-                                     const ParticleStore& p, const Vec3& v_wall, std::size_t begin,
-                                     std::size_t end, PairBatch& b, std::uint32_t* entry,
-                                     WallSelection& out) noexcept {
+                                     const ParticleStore& p, const Vec3& v_wall, bool holds_apart,
+                                     std::size_t begin, std::size_t end, PairBatch& b,
+                                     std::uint32_t* entry, WallSelection& out) noexcept {
   std::size_t n = out.touching;
   for (std::size_t e = begin; e < end; ++e) {
     const std::size_t i = wc.particle[e];
     const WallGap g = wall_gap(wall, p.x[i], p.radius[i]);
-    if (!g.touching) {
+    const bool held = !g.touching && wc.touching[e] && holds_apart;
+    if (!g.touching && !held) {
       if (wc.touching[e]) out.opened_entry[out.opened++] = static_cast<std::uint32_t>(e);
       continue;
     }
+    if (holds_apart) out.held[n] = held ? 1 : 0;
     // (dt is the batch kernels' argument: any value here.)
     const SphereWall s = sphere_wall(g, v_wall, p.radius[i], p.v[i], p.omega[i], p.mass[i], 0.0);
     out.worst = std::max(out.worst, g.overlap / s.kin.r_eff);
@@ -57,9 +59,9 @@ namespace {
 // in their order (no fused multiply-adds: -ffp-contract=off; negation as a sign flip).
 [[gnu::target("avx512f")]] void
 select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                              const double* rows, const Vec3& v_wall, std::size_t begin,
-                              std::size_t end, PairBatch& b, std::uint32_t* entry,
-                              WallSelection& out) noexcept {
+                              const double* rows, const Vec3& v_wall, bool holds_apart,
+                              std::size_t begin, std::size_t end, PairBatch& b,
+                              std::uint32_t* entry, WallSelection& out) noexcept {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
   const std::uint32_t* particle = wc.particle.data();
   const double* vs = &p.v.data()->x;
@@ -101,8 +103,8 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
       if (_mm512_mask_cmp_pd_mask(lanes, z, top, _CMP_NLE_UQ) != 0) {
         _mm256_zeroupper(); // (the scalar code is SSE2: integration_pass.cpp says why)
         out.touching = n, out.worst = worst;
-        select_wall_touching_one_by_one(wall, wc, p, v_wall, k, std::min(end, k + 8), b, entry,
-                                        out);
+        select_wall_touching_one_by_one(wall, wc, p, v_wall, holds_apart, k, std::min(end, k + 8),
+                                        b, entry, out);
         n = out.touching, worst = out.worst;
         continue;
       }
@@ -137,10 +139,16 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
     std::memcpy(&flags, wc.touching.data() + k, left >= 8 ? 8 : left);
     const __m512i was_v = _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(flags)));
     const __mmask8 was = _mm512_mask_test_epi64_mask(lanes, was_v, was_v);
-    for (unsigned m = was & ~static_cast<unsigned>(now) & 0xffu; m != 0; m &= m - 1)
+    const auto held = static_cast<__mmask8>(holds_apart ? was & ~now : 0);
+    for (unsigned m = was & ~static_cast<unsigned>(now | held) & 0xffu; m != 0; m &= m - 1)
       out.opened_entry[out.opened++] =
           static_cast<std::uint32_t>(k + static_cast<std::size_t>(__builtin_ctz(m)));
+    now |= held; // (from here: the lanes that are contacts of the batch)
     if (now == 0) continue;
+    if (holds_apart) { // each contact's mark, in lane order as the values are compressed
+      std::size_t q = n;
+      for (unsigned m = now; m != 0; m &= m - 1, ++q) out.held[q] = (held >> __builtin_ctz(m)) & 1u;
+    }
     const __m512d vx = _mm512_mask_i64gather_pd(zero, now, i3, vs, 8);
     const __m512d vy = _mm512_mask_i64gather_pd(zero, now, i3, vs + 1, 8);
     const __m512d vz = _mm512_mask_i64gather_pd(zero, now, i3, vs + 2, 8);
@@ -165,7 +173,10 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
     const __m512d tx = _mm512_sub_pd(rx, _mm512_mul_pd(vn, nx));
     const __m512d ty = _mm512_sub_pd(ry, _mm512_mul_pd(vn, ny));
     const __m512d tz = _mm512_sub_pd(rz, _mm512_mul_pd(vn, nz));
-    worst = std::max(worst, _mm512_mask_reduce_max_pd(now, _mm512_div_pd(overlap, r)));
+    // (std::max keeps the worst so far against a NaN ratio, a held lane's: so does the mask)
+    const __m512d ratio = _mm512_div_pd(overlap, r);
+    const __mmask8 ordered = _mm512_mask_cmp_pd_mask(now, ratio, ratio, _CMP_ORD_Q);
+    if (ordered != 0) worst = std::max(worst, _mm512_mask_reduce_max_pd(ordered, ratio));
     const int count = __builtin_popcount(now);
     const auto first = static_cast<__mmask8>((1u << count) - 1u);
     const auto put = [&](double* to, __m512d v) { compress_store(to + n, now, first, v); };
@@ -187,13 +198,15 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
 }
 
 void select_wall_touching(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                          const double* rows, const Vec3& v_wall, std::size_t begin,
-                          std::size_t end, PairBatch& batch, std::uint32_t* entry,
-                          WallSelection& out) noexcept {
+                          const double* rows, const Vec3& v_wall, bool holds_apart,
+                          std::size_t begin, std::size_t end, PairBatch& batch,
+                          std::uint32_t* entry, WallSelection& out) noexcept {
   if (avx512_available())
-    select_wall_touching_by_eight(wall, wc, p, rows, v_wall, begin, end, batch, entry, out);
+    select_wall_touching_by_eight(wall, wc, p, rows, v_wall, holds_apart, begin, end, batch, entry,
+                                  out);
   else
-    select_wall_touching_one_by_one(wall, wc, p, v_wall, begin, end, batch, entry, out);
+    select_wall_touching_one_by_one(wall, wc, p, v_wall, holds_apart, begin, end, batch, entry,
+                                    out);
 }
 
 } // namespace tamp::engine

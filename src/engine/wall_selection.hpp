@@ -22,8 +22,12 @@ namespace tamp::engine {
 
 struct WallSelection {
   std::size_t touching = 0; // the batch's contacts, entries 0 .. touching-1 (a scan appends)
-  std::size_t opened = 0;   // entries of the scan that touched and no longer do
+  std::size_t opened = 0;   // entries of the scan that touched and no longer do (and are not held)
   std::uint32_t opened_entry[PairBatch::kCapacity];
+  // With `holds_apart`, per contact of the batch: 1 where the entry no longer touches but touched
+  // at the last evaluation, so that a cohesive law decides whether it still holds (written for the
+  // scan's contacts only, and only with `holds_apart`).
+  std::uint8_t held[PairBatch::kCapacity];
   double worst = 0.0; // the largest overlap / R* of the touching ones, and of the value before
 };
 
@@ -31,23 +35,25 @@ struct WallSelection {
 // moving at v_wall: appends to the batch, for each entry that touches, in order, what the law's
 // kernels read (overlap, overlap_rate, nx .. nz, vtx .. vtz, r_eff, m_eff, aix .. aiz, ri,
 // inertia_i, wix .. wiz; the particle is body i, the wall body j with R and m infinite) and its
-// entry; lists the opened ones.
+// entry; lists the opened ones. With `holds_apart` (a law that acts beyond contact, as
+// World::compute_wall_forces' scalar loop holds its contacts) an entry that touched at the last
+// evaluation and no longer does is a contact of the batch too, marked `held`, not opened.
 // `rows`: the particles' PositionRadiusRows (engine/position_radius_rows.hpp), as p holds them
 // now; read eight at a time only (it may be null where avx512_available() is not).
 void select_wall_touching(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                          const double* rows, const Vec3& v_wall, std::size_t begin,
-                          std::size_t end, PairBatch& batch, std::uint32_t* entry,
-                          WallSelection& out) noexcept;
+                          const double* rows, const Vec3& v_wall, bool holds_apart,
+                          std::size_t begin, std::size_t end, PairBatch& batch,
+                          std::uint32_t* entry, WallSelection& out) noexcept;
 
 // The two ways of it, for the tests: one entry at a time, and eight at a time (only where
 // avx512_available(), engine/avx512.hpp).
 void select_wall_touching_one_by_one(const Wall& wall, const WallContacts& wc,
-                                     const ParticleStore& p, const Vec3& v_wall, std::size_t begin,
-                                     std::size_t end, PairBatch& batch, std::uint32_t* entry,
-                                     WallSelection& out) noexcept;
+                                     const ParticleStore& p, const Vec3& v_wall, bool holds_apart,
+                                     std::size_t begin, std::size_t end, PairBatch& batch,
+                                     std::uint32_t* entry, WallSelection& out) noexcept;
 void select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
-                                   const double* rows, const Vec3& v_wall, std::size_t begin,
-                                   std::size_t end, PairBatch& batch, std::uint32_t* entry,
-                                   WallSelection& out) noexcept;
+                                   const double* rows, const Vec3& v_wall, bool holds_apart,
+                                   std::size_t begin, std::size_t end, PairBatch& batch,
+                                   std::uint32_t* entry, WallSelection& out) noexcept;
 
 } // namespace tamp::engine

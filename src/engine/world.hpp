@@ -184,7 +184,8 @@ private:
   int shared_threads_ = 0;
   void compute_wall_forces();
   // A wall's fast path (engine/world_batched_walls.cpp): its model if every particle material
-  // meets the wall with that one and it holds nothing beyond contact, else null (the scalar loop);
+  // meets the wall with that one (a cohesive one too: its scan holds the bonded entries apart),
+  // and the wall is active, else null (the scalar loop);
   // the wall's forces by batches, returning the largest overlap ratio.
   const contact::ContactModel* batched_wall_model(const Wall& wall) const;
   double compute_wall_forces_batched(const Wall& wall, WallContacts& wc,

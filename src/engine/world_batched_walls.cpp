@@ -1,8 +1,9 @@
-// The fast path of one wall's forces, for a wall whose particles all meet it with one law that
-// holds nothing beyond contact: each run of 64 of its entries finds which touch and their
-// sphere-wall kinematics (engine/wall_selection.hpp: eight at a time where it can), evaluates the
-// law's normal part contact by contact, then the tangential springs and the rolling torques of the
-// whole run in the batch kernels (engine/pair_batch.hpp). The results are
+// The fast path of one wall's forces, for a wall whose particles all meet it with one law: each
+// run of 64 of its entries finds which touch (and, for a law that acts beyond contact, which it
+// still holds) and their sphere-wall kinematics (engine/wall_selection.hpp: eight at a time where
+// it can), evaluates the law's normal part contact by contact, then the tangential springs and
+// the rolling torques of the whole run in the batch kernels (engine/pair_batch.hpp). The results
+// are
 // World::compute_wall_forces' scalar loop's, bit for bit: the same operations in the same order,
 // and each particle meets a wall once.
 #include <algorithm>
@@ -66,8 +67,7 @@ const contact::ContactModel* World::batched_wall_model(const Wall& wall) const {
     if (common != nullptr && m != common) return nullptr; // two laws at this wall
     common = m;
   }
-  // Contacts held apart (cohesive laws) stay with the scalar loop.
-  return common != nullptr && !common->acts_beyond_contact() ? common : nullptr;
+  return common;
 }
 
 double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
@@ -78,6 +78,9 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
   const std::size_t count = wc.size();
   const std::size_t runs = (count + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
   double worst = 0.0;
+  // A cohesive law's contacts are held beyond contact while their bonds hold (Storakers' bonding
+  // cost its die benchmark's walls three times Hertz-Mindlin's, in the scalar loop).
+  const bool holds_apart = model.acts_beyond_contact();
   const double* rows = avx512_available() ? position_radius_rows() : nullptr; // (eight at a time)
   // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
   parallel_region(count >= kParallelMin ? omp_get_max_threads() : 1, [&](std::size_t, std::size_t) {
@@ -90,8 +93,8 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
       const std::size_t end = std::min(count, (run + 1) * PairBatch::kCapacity);
       WallSelection selected;
       selected.worst = my_worst;
-      select_wall_touching(wall, wc, p, rows, v_wall, run * PairBatch::kCapacity, end, b, entry,
-                           selected);
+      select_wall_touching(wall, wc, p, rows, v_wall, holds_apart, run * PairBatch::kCapacity, end,
+                           b, entry, selected);
       for (std::size_t o = 0; o < selected.opened; ++o) wc.open(selected.opened_entry[o]);
       my_worst = selected.worst;
       const std::size_t n = selected.touching;
@@ -103,6 +106,10 @@ double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
       if (model.rolling_friction > 0.0) add_rolling_torques_batch(model.rolling_friction, dt, b);
       for (std::size_t q = 0; q < n; ++q) {
         const std::size_t e = entry[q], i = wc.particle[e];
+        if (holds_apart && selected.held[q] && !contact::still_bonded(model, wc.state[e])) {
+          wc.open(e); // held apart, and its bond broke in this evaluation
+          continue;
+        }
         double* xi = wc.state[e]; // the tangential spring, at the State's start for every law
         xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
         wc.touching[e] = 1;

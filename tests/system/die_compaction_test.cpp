@@ -259,11 +259,16 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBits) {
 }
 
 // The test case with 200 particles and the particles' pair law replaced by `law` (the lines from
-// `normal =` on), the powder's material given the lines `material` too, written to `name` in the
-// test folder.
+// `normal =` on), the powder's material given the lines `material` too, the walls' law (the
+// powder-steel pair's) replaced by `wall_law` and the steel given the lines `steel`, written to
+// `name` in the test folder.
 io::Model case_with_pair_law(const std::string& law, const std::string& name,
-                             const std::string& material = "", const std::string& wall_law = "") {
+                             const std::string& material = "", const std::string& wall_law = "",
+                             const std::string& steel = "") {
   std::string text = test::read_text(kCase);
+  if (!steel.empty())
+    text = test::replaced(text, "poisson_ratio = 0.3\n\n[[contacts]]",
+                          "poisson_ratio = 0.3\n" + steel + "\n\n[[contacts]]");
   if (!wall_law.empty()) // the powder-steel contacts (the walls')
     text = test::replaced(
         text,
@@ -290,13 +295,15 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsWithRollingFriction) 
       "normal = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.3\nrolling_friction = 0.02"));
 }
 
-// A cohesive law with rolling friction: the kinematics kernel, contacts held apart, no reach lists
-// (Release only, for CI time.)
+// A cohesive law with rolling friction, at the walls too: the kinematics kernel, contacts held
+// apart (the walls' batches hold theirs), no reach lists. (Release only, for CI time.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForACohesiveLaw) {
   expect_fast_paths_give_the_reference_bits(case_with_pair_law(
       "normal = \"jkr\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.01\n"
       "jkr = { surface_energy = \"0.005 J/m2\" }",
-      "tamp_fast_jkr.toml"));
+      "tamp_fast_jkr.toml", "",
+      "normal = \"jkr\"\nrestitution = 0.5\nfriction = 0.3\nrolling_friction = 0.02\n"
+      "jkr = { surface_energy = \"0.005 J/m2\" }"));
 }
 
 // An elasto-plastic adhesive law without rolling friction: its normal part contact by contact,
@@ -321,13 +328,20 @@ TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForLuding) {
       "tamp_fast_luding.toml"));
 }
 
-// Storakers' law with bonds (yield at E/100): the similarity branch, the elastic unloading and the
-// bonds, whose springs are dropped (finish_tangential_batch's drop_soft_springs). (Release only.)
+// Storakers' law with bonds (yield at E/100), at the walls too: the similarity branch, the
+// elastic unloading and the bonds, whose springs are dropped (finish_tangential_batch's
+// drop_soft_springs); the walls' batches hold their bonded contacts apart. (Release only.)
 TEST(DieCompactionEngineSlow, FastPathsGiveTheReferenceBitsForStorakers) {
   io::Model model = case_with_pair_law(
       "normal = \"storakers\"\nrestitution = 0.5\nfriction = 0.5\nrolling_friction = 0.0\n"
       "storakers = { hardening_exponent = 10, bond_strength_ratio = 0.02, bond_length = 0.005 }",
-      "tamp_fast_storakers.toml", "yield_stress = \"1 MPa\"");
+      "tamp_fast_storakers.toml", "yield_stress = \"1 MPa\"",
+      "normal = \"storakers\"\nrestitution = 0.5\nfriction = 0.3\nrolling_friction = 0.0\n"
+      "storakers = { hardening_exponent = 10, bond_strength_ratio = 0.02, bond_length = 0.005 }",
+      "yield_stress = \"1 GPa\"");
+  // With bonds at the walls the bed never falls below the settle's kinetic energy ratio: settle
+  // for a fifth of the case's 0.4 s, for CI time.
+  std::get<io::SettleStage>(model.stages.at(1).spec).max_duration = 0.08;
   expect_fast_paths_give_the_reference_bits(model);
 }
 

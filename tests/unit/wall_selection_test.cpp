@@ -2,7 +2,9 @@
 // contacts, with the same bits of every kinematic value, the same opened entries and the same
 // largest overlap ratio as one at a time, for a die wall (with particles above its rim and on its
 // axis), a punch's disc and an unbounded plane, for every start and length of a run, with NaN
-// positions and a sphere at rest; and it returns with the vector registers' upper halves clean.
+// positions and a sphere at rest, for a law that holds nothing beyond contact and for one that
+// holds its contacts apart (the same held ones); and it returns with the vector registers' upper
+// halves clean.
 #include <cmath>
 #include <gtest/gtest.h>
 #include <limits>
@@ -86,8 +88,9 @@ Scene scene(WallShape shape, bool bounded, unsigned seed) {
   return s;
 }
 
-void expect_same(const WallSelection& a, const PairBatch& ba, const std::uint32_t* ea,
-                 const WallSelection& b, const PairBatch& bb, const std::uint32_t* eb) {
+void expect_same(bool holds_apart, const WallSelection& a, const PairBatch& ba,
+                 const std::uint32_t* ea, const WallSelection& b, const PairBatch& bb,
+                 const std::uint32_t* eb) {
   ASSERT_EQ(a.touching, b.touching);
   ASSERT_EQ(a.opened, b.opened);
   EXPECT_TRUE(same_bits(a.worst, b.worst)) << a.worst << " " << b.worst;
@@ -100,6 +103,9 @@ void expect_same(const WallSelection& a, const PairBatch& ba, const std::uint32_
   const auto va = arrays(ba), vb = arrays(bb);
   for (std::size_t q = 0; q < a.touching; ++q) {
     EXPECT_EQ(ea[q], eb[q]) << "contact " << q;
+    if (holds_apart && q >= 3) {
+      EXPECT_EQ(a.held[q], b.held[q]) << "contact " << q;
+    }
     for (std::size_t v = 0; v < va.size(); ++v)
       EXPECT_TRUE(same_bits(va[v][q], vb[v][q]))
           << "contact " << q << " value " << v << ": " << va[v][q] << " vs " << vb[v][q];
@@ -110,38 +116,46 @@ void expect_same(const WallSelection& a, const PairBatch& ba, const std::uint32_
 
 TEST(WallSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
   if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
-  for (const Vec3 v_wall : {Vec3{0.0, 0.0, -0.05}, Vec3{}})
-    for (const auto& [shape, bounded] :
-         {std::pair{WallShape::cylinder_inner, false}, std::pair{WallShape::plane, true},
-          std::pair{WallShape::plane, false}}) {
-      std::size_t selected = 0, opened = 0, entries = 0;
-      for (const unsigned seed : {1u, 2u}) {
-        const Scene s = scene(shape, bounded, seed);
-        entries += s.wc.size();
-        for (std::size_t begin = 0; begin < 9; ++begin)
-          for (std::size_t length = 0; begin + length <= s.wc.size() && length <= 44; ++length) {
-            PairBatch ba, bb;
-            std::uint32_t ea[PairBatch::kCapacity], eb[PairBatch::kCapacity];
-            WallSelection a, b;
-            a.touching = b.touching = 3; // appended after what the batch holds
-            a.worst = b.worst = 1e-3;
-            select_wall_touching_one_by_one(s.wall, s.wc, s.p, v_wall, begin, begin + length, ba,
-                                            ea, a);
-            select_wall_touching_by_eight(s.wall, s.wc, s.p, s.rows.data(), v_wall, begin,
-                                          begin + length, bb, eb, b);
-            EXPECT_TRUE(upper_vector_state_clean());
-            expect_same(a, ba, ea, b, bb, eb);
-            selected += a.touching - 3, opened += a.opened;
-          }
+  for (const bool holds_apart : {false, true})
+    for (const Vec3 v_wall : {Vec3{0.0, 0.0, -0.05}, Vec3{}})
+      for (const auto& [shape, bounded] :
+           {std::pair{WallShape::cylinder_inner, false}, std::pair{WallShape::plane, true},
+            std::pair{WallShape::plane, false}}) {
+        std::size_t selected = 0, opened = 0, entries = 0, held = 0;
+        for (const unsigned seed : {1u, 2u}) {
+          const Scene s = scene(shape, bounded, seed);
+          entries += s.wc.size();
+          for (std::size_t begin = 0; begin < 9; ++begin)
+            for (std::size_t length = 0; begin + length <= s.wc.size() && length <= 44; ++length) {
+              PairBatch ba, bb;
+              std::uint32_t ea[PairBatch::kCapacity], eb[PairBatch::kCapacity];
+              WallSelection a, b;
+              a.touching = b.touching = 3; // appended after what the batch holds
+              a.worst = b.worst = 1e-3;
+              select_wall_touching_one_by_one(s.wall, s.wc, s.p, v_wall, holds_apart, begin,
+                                              begin + length, ba, ea, a);
+              select_wall_touching_by_eight(s.wall, s.wc, s.p, s.rows.data(), v_wall, holds_apart,
+                                            begin, begin + length, bb, eb, b);
+              EXPECT_TRUE(upper_vector_state_clean());
+              expect_same(holds_apart, a, ba, ea, b, bb, eb);
+              selected += a.touching - 3, opened += a.opened;
+              for (std::size_t q = 3; holds_apart && q < a.touching; ++q) held += a.held[q];
+            }
+        }
+        // The cases were there: contacts and open entries, opened ones.
+        const std::string what = shape == WallShape::cylinder_inner ? "die"
+                                 : bounded                          ? "disc"
+                                                                    : "plane";
+        EXPECT_GT(selected, 2000u) << what;
+        // Held apart, an entry that touched is held, not opened.
+        if (holds_apart) {
+          EXPECT_EQ(opened, 0u) << what;
+          EXPECT_GT(held, 300u) << what;
+        } else {
+          EXPECT_GT(opened, 300u) << what;
+        }
+        EXPECT_LT(selected, 9 * 45 * entries / 2) << what << ": not every entry touches";
       }
-      // The cases were there: contacts and open entries, opened ones.
-      const std::string what = shape == WallShape::cylinder_inner ? "die"
-                               : bounded                          ? "disc"
-                                                                  : "plane";
-      EXPECT_GT(selected, 2000u) << what;
-      EXPECT_GT(opened, 300u) << what;
-      EXPECT_LT(selected, 9 * 45 * entries / 2) << what << ": not every entry touches";
-    }
 }
 
 TEST(WallSelection, TheRimAndTheAxisAreMet) {
@@ -149,7 +163,7 @@ TEST(WallSelection, TheRimAndTheAxisAreMet) {
   PairBatch b;
   std::uint32_t entry[PairBatch::kCapacity];
   WallSelection out;
-  select_wall_touching(s.wall, s.wc, s.p, s.rows.data(), {}, 0, s.wc.size(), b, entry, out);
+  select_wall_touching(s.wall, s.wc, s.p, s.rows.data(), {}, false, 0, s.wc.size(), b, entry, out);
   bool axis = false, rim = false;
   for (std::size_t q = 0; q < out.touching; ++q) {
     const std::uint32_t i = s.wc.particle[entry[q]];
