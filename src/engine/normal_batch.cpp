@@ -257,11 +257,13 @@ template <DampingStiffness Damping>
 #pragma omp simd
   for (std::size_t q = 0; q < lanes; ++q) {
     const double h = b.overlap[q], r = b.r_eff[q], e = h_eq[q], sqrt_rh = sqrt_rh_of[q];
-    const bool fused = fusion && e > 0.0; // a bond breaks when h_eq returns to 0
+    // (`&` and `|`, not `&&` and `||`: a short circuit is control flow, and GCC 12 left the whole
+    // loop scalar for it)
+    const bool fused = fusion & (e > 0.0); // a bond breaks when h_eq returns to 0
     const double spring_factor = SoEquilibrium::pow_three_halves(1.0 + c_spring * e / r);
     const double kn = four_thirds_e * sqrt_rh * spring_factor;
     const double fs_spring = kn * (h - e);
-    const bool open = !fused && fs_spring <= 0.0; // only fusion bonds attract
+    const bool open = !fused & (fs_spring <= 0.0); // only fusion bonds attract
     const double fs = open ? 0.0 : fs_spring;
     const double eta = two_beta * std::sqrt(b.m_eff[q] * kn);
     const double fn = open ? 0.0 : fs + eta * b.overlap_rate[q];
@@ -269,7 +271,8 @@ template <DampingStiffness Damping>
     b.fn[q] = fn;
     b.kt[q] = st;
     b.ct[q] = damping_factor * std::sqrt(st * b.m_eff[q]);
-    b.limit[q] = literal ? friction * std::abs(fn) : friction * std::max(fn, 0.0);
+    const double literal_limit = friction * std::abs(fn), limit = friction * std::max(fn, 0.0);
+    b.limit[q] = literal ? literal_limit : limit;
     fused_of[q] = fused ? 1.0 : 0.0;
   }
 }
