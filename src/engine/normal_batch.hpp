@@ -12,6 +12,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "contact/luding.hpp"
 #include "contact/so_equilibrium.hpp"
+#include "contact/storakers.hpp"
 #include "contact/tabulated.hpp"
 #include "engine/pair_batch.hpp"
 
@@ -51,5 +52,13 @@ void evaluate_tabulated_normal_batch(const contact::Tabulated::Params& params,
 // moves (the others are in the law's dead band).
 void evaluate_so_equilibrium_normal_batch(const contact::SoEquilibrium::Params& params, double dt,
                                           PairBatch& batch) noexcept;
+
+// Storakers' law (contact/storakers.hpp), bonds included: batch.history holds each contact's
+// delta_max, force_max, delta_el, p0 and bonded flag on the way in and the new ones on the way
+// out; fn, kt, ct and limit are set for finish_tangential_batch (with drop_soft_springs), and
+// stiffness[q] = the law's |dF/d(delta)| (kCapacity values). Its pow, exp and cbrt stay libm's
+// scalar calls, made only for the contacts whose branch needs them.
+void evaluate_storakers_normal_batch(const contact::Storakers::Params& params, PairBatch& batch,
+                                     double* stiffness) noexcept;
 
 } // namespace tamp::engine

@@ -64,7 +64,7 @@ struct PairBatch {
   alignas(64) double inertia_i[kCapacity]{}, inertia_j[kCapacity]{};
   // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history values
   // (Luding: [0] the largest overlap; the tabulated law: [0] h_max, [1] F0, [2] a0).
-  static constexpr std::size_t kHistoryValues = 3;
+  static constexpr std::size_t kHistoryValues = 5; // (Storakers' law holds five)
   alignas(64) double history[kHistoryValues][kCapacity]{};
 };
 

@@ -31,7 +31,7 @@ constexpr std::size_t kRowsBlock = 256;
 // A law whose normal part runs batched (engine/normal_batch.hpp), for the batch's contacts: the
 // spring (the State's first three words) and the history values at the given byte offsets of the
 // State into the batch, `normal_part()`, and the history values back (the springs are stored
-// later). Such a law's contacts act in contact only: none is opened.
+// later). None is opened (a cohesive law's caller marks those pulled beyond their range).
 template <std::size_t N, class NormalPart>
 void evaluate_normal_part_batched(const std::array<std::size_t, N>& offsets, NormalPart normal_part,
                                   const std::uint32_t* slot, ContactStore& c, PairBatch& b,
@@ -105,6 +105,17 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     evaluate_normal_part_batched(
         std::array{offsetof(State, h_eq), offsetof(State, fused)},
         [&] { evaluate_so_equilibrium_normal_batch(params, dt, b); }, slot, c, b, opened);
+  } else if constexpr (std::is_same_v<Params, contact::Storakers::Params>) {
+    // Likewise, its pow, exp and cbrt only for the contacts whose branch needs them (1.5x
+    // Hertz-Mindlin's whole run per contact before, contact by contact); a bond that broke beyond
+    // contact opens the pair, as each_contact() finds it.
+    double stiffness[PairBatch::kCapacity]; // (the walls' sums read it; the pairs do not)
+    evaluate_normal_part_batched(
+        std::array{offsetof(State, delta_max), offsetof(State, force_max),
+                   offsetof(State, delta_el), offsetof(State, p0), offsetof(State, bonded)},
+        [&] { evaluate_storakers_normal_batch(params, b, stiffness); }, slot, c, b, opened);
+    for (std::size_t q = 0; q < b.size; ++q)
+      opened[q] = b.overlap[q] <= 0.0 && b.history[4][q] == 0.0;
   } else if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
     // EEPA's usual exponents at compile time (Hertz-like 3/2, linear 1): 16 % off its die
     // benchmark.

@@ -7,6 +7,7 @@
 #include "contact/eepa.hpp"
 #include "contact/luding.hpp"
 #include "contact/so_equilibrium.hpp"
+#include "contact/storakers.hpp"
 #include "contact/tabulated.hpp"
 #include "core/rng.hpp"
 #include "engine/normal_batch.hpp"
@@ -19,6 +20,7 @@ using namespace tamp;
 using contact::Eepa;
 using contact::Luding;
 using contact::SoEquilibrium;
+using contact::Storakers;
 using contact::Tabulated;
 using test::same_bits;
 using test::upper_vector_state_clean;
@@ -338,6 +340,89 @@ void check_so_equilibrium(const SoEquilibrium::Params& p, std::uint64_t seed) {
   }
 }
 
+// Storakers' law on the benchmark's material (E* 5.5e7 Pa, sigma_y = E/100, alpha = 10: delta_e
+// at about 1e-4 R*), bonds of c_b = 0.02 and x_c = 0.005 (or none), with the given bond function,
+// pressure and area.
+Storakers::Params storakers(bool bonds, contact::BondFunction function,
+                            contact::BondPressure pressure, contact::BondArea area) {
+  Storakers::Params p;
+  p.e_eff = 5.5e7;
+  p.g_eff = 2.2e7;
+  p.alpha = 10.0;
+  p.sigma_ref = contact::storakers_reference_stress(10.0, 1e8, 1e6, 1e8, 1e6);
+  p.bond_ratio = bonds ? 0.02 : 0.0;
+  p.bond_length = 0.005;
+  p.bond_function = function;
+  p.bond_pressure = pressure;
+  p.bond_area = area;
+  p.beta = 0.3;
+  p.friction = 0.5;
+  p.derive();
+  return p;
+}
+
+enum class StorakersBranch { hertz, similarity, elastic, bond, broken, open };
+
+void check_storakers(const Storakers::Params& p, std::uint64_t seed) {
+  Rng rng(seed);
+  Draw<Storakers::State> draw;
+  auto& [b, states, kins] = draw;
+  draw_contacts(rng, draw, [&](std::size_t q, contact::Kinematics& k, Storakers::State& s) {
+    // fresh, or loaded earlier to delta_max (below delta_e: Hertz, or on the similarity branch)
+    // with the law's own history of it, its bond intact or broken
+    const double de = p.delta_e_ratio * k.r_eff, kind = rng.uniform();
+    if (kind > 0.15) {
+      s.delta_max = rng.uniform() < 0.3 ? rng.uniform(0.1, 1.0) * de : rng.uniform(1.0, 300.0) * de;
+      const auto l = Storakers::loading(p, k.r_eff, s.delta_max);
+      s.force_max = l.force;
+      s.delta_el = std::cbrt(std::pow(3.0 * l.force / (4.0 * p.e_eff), 2.0) / k.r_eff);
+      s.p0 = l.pressure *
+             (p.bond_pressure == contact::BondPressure::history_max ? rng.uniform(1.0, 1.5) : 1.0);
+      s.bonded = p.bond_ratio > 0.0 && rng.uniform() < 0.75 ? 1.0 : 0.0;
+    }
+    // virgin loading past delta_max; un/reloading; the bond's range, out to where it breaks
+    const double residual = s.delta_max - s.delta_el, reach = p.bond_cutoff * p.bond_length;
+    const double where = rng.uniform();
+    k.overlap = where < 0.15   ? s.delta_max + rng.uniform(0.0, 1.0) * de
+                : where < 0.35 ? s.delta_max + rng.uniform(0.0, 50.0) * de
+                : where < 0.65 ? residual + rng.uniform(0.0, 1.0) * s.delta_el
+                               : residual - rng.uniform(0.0, 1.3) * reach * k.r_eff;
+    if (kind <= 0.15 && k.overlap <= 0.0) k.overlap = rng.uniform(0.0, 50.0) * de;
+    b.history[0][q] = s.delta_max, b.history[1][q] = s.force_max, b.history[2][q] = s.delta_el;
+    b.history[3][q] = s.p0, b.history[4][q] = s.bonded;
+  });
+  double stiffness[engine::PairBatch::kCapacity];
+  engine::evaluate_storakers_normal_batch(p, b, stiffness);
+  EXPECT_TRUE(upper_vector_state_clean());
+  int branches[6] = {};
+  for (std::size_t q = 0; q < b.size; ++q) {
+    SpringInputs in;
+    const Storakers::State& s = states[q];
+    const auto [f, next] = contact::evaluate(p, s, kins[q], RecordSpring{&in});
+    expect_the_laws_bits(b, q, in, f.normal,
+                         {next.delta_max, next.force_max, next.delta_el, next.p0, next.bonded});
+    EXPECT_TRUE(same_bits(stiffness[q], f.stiffness)) << "contact " << q << " stiffness";
+    const double d = kins[q].overlap, shifted = d - (s.delta_max - s.delta_el);
+    using enum StorakersBranch;
+    const StorakersBranch branch = d > s.delta_max
+                                       ? (d < p.delta_e_ratio * kins[q].r_eff ? hertz : similarity)
+                                   : shifted > 0.0      ? elastic
+                                   : next.bonded != 0.0 ? bond
+                                   : s.bonded != 0.0    ? broken
+                                                        : open;
+    ++branches[static_cast<int>(branch)];
+  }
+  using enum StorakersBranch;
+  EXPECT_GT(branches[static_cast<int>(hertz)], 0) << "no Hertzian virgin loading drawn";
+  EXPECT_GT(branches[static_cast<int>(similarity)], 0) << "no loading on the similarity branch";
+  EXPECT_GT(branches[static_cast<int>(elastic)], 0) << "no elastic un/reloading drawn";
+  EXPECT_GT(branches[static_cast<int>(open)], 0) << "no unbonded contact past its residual";
+  if (p.bond_ratio > 0.0) {
+    EXPECT_GT(branches[static_cast<int>(bond)], 0) << "no bond in tension drawn";
+    EXPECT_GT(branches[static_cast<int>(broken)], 0) << "no bond broken in this step drawn";
+  }
+}
+
 } // namespace
 
 TEST(NormalBatch, EepaAtThreeHalvesGivesTheLawsBitsOnEveryBranch) {
@@ -369,6 +454,17 @@ TEST(NormalBatch, LudingGivesTheLawsBitsOnEveryBranch) {
     check_luding(luding(contact::DampingStiffness::k1, hardens), 21);
     check_luding(luding(contact::DampingStiffness::branch, hardens), 22);
   }
+}
+
+TEST(NormalBatch, StorakersGivesTheLawsBitsOnEveryBranch) {
+  using contact::BondFunction, contact::BondPressure, contact::BondArea;
+  std::uint64_t seed = 80;
+  for (const bool bonds : {true, false})
+    for (const auto function : {BondFunction::universal, BondFunction::exponential})
+      for (const auto pressure : {BondPressure::branch, BondPressure::history_max})
+        for (const auto area : {BondArea::effective_radius, BondArea::contact})
+          for (int draw = 0; draw < 3; ++draw)
+            check_storakers(storakers(bonds, function, pressure, area), ++seed);
 }
 
 } // namespace tamp_tests::unit_normal_batch_test
