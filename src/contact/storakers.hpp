@@ -178,6 +178,45 @@ struct Storakers {
   static double max_bond_slope(const Params& p) noexcept {
     return (p.bond_function == BondFunction::universal ? M_E : 1.0) / p.bond_length;
   }
+
+  // The three branches of evaluate(), each its elastic force, the stiffness |dF/d(delta)| and the
+  // contact radius (of the tangential spring); one function each, so that the engine's batch
+  // (engine/normal_batch.cpp) computes each branch with the law's own operations.
+  struct Branch {
+    double force, stiffness, radius;
+  };
+  // Virgin loading (d > delta_max): the loading law, and the history it leaves in `next`.
+  static Branch virgin_loading(const Params& p, const State& s, double r, double d,
+                               State& next) noexcept {
+    const auto l = loading(p, r, d);
+    next.delta_max = d;
+    next.force_max = l.force;
+    next.delta_el = std::cbrt(std::pow(3.0 * l.force / (4.0 * p.e_eff), 2.0) / r);
+    next.p0 = p.bond_pressure == BondPressure::branch ? l.pressure : std::max(s.p0, l.pressure);
+    next.bonded = p.bond_ratio > 0.0 ? 1.0 : 0.0;
+    return {l.force, l.stiffness, l.radius};
+  }
+  // Elastic un/reloading: Hertz in the shifted overlap d~ = d - (delta_max - delta_el) > 0.
+  static Branch unloading(const Params& p, double r, double shifted) noexcept {
+    const double a = std::sqrt(r * shifted);
+    return {(4.0 / 3.0) * p.e_eff * a * shifted, 2.0 * p.e_eff * a, a};
+  }
+  // The tensile bond (d~ <= 0), while it holds; a bond pulled beyond its cutoff breaks (in
+  // `next`).
+  static Branch bond(const Params& p, const State& s, double r, double shifted,
+                     State& next) noexcept {
+    const double x = shifted / r;
+    if (s.bonded != 0.0 && x < -p.bond_cutoff * p.bond_length) next.bonded = 0.0; // broken
+    // The bond's strength A s0 (A of BondArea: the contact area is that of the virgin loading at
+    // delta_max).
+    const double area_over_r = next.bonded != 0.0 ? bond_area_over_r(p, r, s.delta_max) : 0.0;
+    const double s0 = p.bond_ratio * s.p0;
+    // The bond's stiffness |dF/d(delta)| = (A/R) s0 |e'| gives it the damping of the other
+    // branches (a DEM addition: seed 001's quasi-static law has none) and counts in a punch's
+    // summed stiffness; undamped, a stiff bond rings without end.
+    return {-area_over_r * r * s0 * bond_shape(p, x), std::abs(area_over_r * s0 * bond_slope(p, x)),
+            0.0};
+  }
 };
 
 // Valid for any overlap while the contact is bonded (the bond acts beyond contact). Where the
@@ -189,37 +228,15 @@ evaluate(const Storakers::Params& p, const Storakers::State& s, const Kinematics
          const Spring& spring = {}) noexcept {
   const double d = k.overlap, r = k.r_eff;
   Storakers::State next = s;
-  double fe, stiffness, radius;
+  Storakers::Branch branch;
   if (d > s.delta_max) { // virgin loading
-    const auto l = Storakers::loading(p, r, d);
-    next.delta_max = d;
-    next.force_max = l.force;
-    next.delta_el = std::cbrt(std::pow(3.0 * l.force / (4.0 * p.e_eff), 2.0) / r);
-    next.p0 = p.bond_pressure == BondPressure::branch ? l.pressure : std::max(s.p0, l.pressure);
-    next.bonded = p.bond_ratio > 0.0 ? 1.0 : 0.0;
-    fe = l.force, stiffness = l.stiffness, radius = l.radius;
+    branch = Storakers::virgin_loading(p, s, r, d, next);
   } else {
     const double shifted = d - (s.delta_max - s.delta_el); // d~
-    if (shifted > 0.0) {                                   // elastic un/reloading
-      const double a = std::sqrt(r * shifted);
-      fe = (4.0 / 3.0) * p.e_eff * a * shifted;
-      stiffness = 2.0 * p.e_eff * a, radius = a;
-    } else { // the tensile bond, while it holds
-      const double x = shifted / r;
-      if (s.bonded != 0.0 && x < -p.bond_cutoff * p.bond_length) next.bonded = 0.0; // broken
-      // The bond's strength A s0 (A of BondArea: the contact area is that of the virgin loading
-      // at delta_max).
-      const double area_over_r =
-          next.bonded != 0.0 ? Storakers::bond_area_over_r(p, r, s.delta_max) : 0.0;
-      const double s0 = p.bond_ratio * s.p0;
-      fe = -area_over_r * r * s0 * Storakers::bond_shape(p, x);
-      // The bond's stiffness |dF/d(delta)| = (A/R) s0 |e'| gives it the damping of the other
-      // branches (a DEM addition: seed 001's quasi-static law has none) and counts in a punch's
-      // summed stiffness; undamped, a stiff bond rings without end.
-      stiffness = std::abs(area_over_r * s0 * Storakers::bond_slope(p, x));
-      radius = 0.0;
-    }
+    branch = shifted > 0.0 ? Storakers::unloading(p, r, shifted)
+                           : Storakers::bond(p, s, r, shifted, next);
   }
+  const double fe = branch.force, stiffness = branch.stiffness, radius = branch.radius;
   const double cn = 2.0 * kSqrt5Over6 * p.beta * std::sqrt(stiffness * k.m_eff);
   const double fn = fe + cn * k.overlap_rate;
   const double st = 8.0 * p.g_eff * radius;

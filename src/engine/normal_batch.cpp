@@ -278,120 +278,85 @@ template <DampingStiffness Damping>
   }
 }
 
-// contact/storakers.hpp's evaluate() up to its spring, in two vectorised passes around its libm
-// calls: the first sorts the contacts by branch and gives the argument of the one call the
-// branch needs before its force (pow on the similarity branch's virgin loading, exp on the bond's),
-// the calls are made for those contacts alone, the second pass computes the force, the spring's
-// stiffness, damping and limit and the new history of every contact, and the virgin contacts'
-// elastic recovery lengths (a cube root each) come last. Every product is the law's, in its order
-// (factors that do not depend on the contact are taken out only where the law multiplies them
-// first); its branches become selects, and its two calls of exp (the bond's shape and slope, of
-// one argument) one.
+// contact/storakers.hpp's evaluate() up to its spring. Most of a pressed bed's contacts are on the
+// elastic branch (Hertz in the shifted overlap: a root and three products), a few load anew (pow
+// and cbrt) or hold by their bonds (exp): a vectorised pass computes every contact's elastic branch
+// and sorts them, the virgin and the bonding contacts (packed) then take their branches contact by
+// contact, with the law's own functions (Storakers::virgin_loading, ::bond), and a second
+// vectorised pass computes the damping, the spring's stiffness and damping and the Coulomb limit.
+// Computing every branch in every lane, vectorised, cost as much as the law contact by contact.
 [[gnu::always_inline]] inline void storakers_pass(const Storakers::Params& p, PairBatch& b,
                                                   double* stiffness_of) noexcept {
-  const double four_thirds_e = (4.0 / 3.0) * p.e_eff, two_e = 2.0 * p.e_eff;
-  const double four_e = 4.0 * p.e_eff, delta_e_ratio = p.delta_e_ratio, two_c2 = 2.0 * p.c2;
-  const double exponent = 1.0 + 0.5 / p.alpha, sim_prefactor = p.sim_prefactor;
-  const bool branch_pressure = p.bond_pressure == contact::BondPressure::branch;
-  const bool contact_area = p.bond_area == contact::BondArea::contact;
-  const bool universal = p.bond_function == contact::BondFunction::universal;
-  const double bonded_when_pressed = p.bond_ratio > 0.0 ? 1.0 : 0.0;
-  const double breaks_below = -p.bond_cutoff * p.bond_length;
-  const double bond_ratio = p.bond_ratio, bond_length = p.bond_length;
-  const double damping = 2.0 * contact::kSqrt5Over6 * p.beta, eight_g = 8.0 * p.g_eff;
-  const double friction = p.friction;
+  const Storakers::Params law = p; // (a local copy: no store to the batch aliases it)
+  const double damping = 2.0 * contact::kSqrt5Over6 * law.beta, eight_g = 8.0 * law.g_eff;
+  const double friction = law.friction;
   const std::size_t count = b.size, lanes = b.lanes();
   double* const delta_max = b.history[0];
   double* const force_max = b.history[1];
   double* const delta_el = b.history[2];
   double* const p0 = b.history[3];
   double* const bonded = b.history[4];
-  // Per contact: which call it needs (0 none, 1 pow, 2 exp), the call's argument and its result;
-  // then the cube root's argument (virgin contacts).
-  alignas(64) double call_kind[PairBatch::kCapacity], call_arg[PairBatch::kCapacity];
-  alignas(64) double call_out[PairBatch::kCapacity], root_arg[PairBatch::kCapacity];
+  // Per contact: its branch's elastic force, stiffness and radius, and which branch (0 elastic,
+  // 1 virgin loading, 2 the bond).
+  alignas(64) double force_of[PairBatch::kCapacity], radius_of[PairBatch::kCapacity];
+  alignas(64) double branch_of[PairBatch::kCapacity];
 #pragma omp simd
   for (std::size_t q = 0; q < lanes; ++q) {
-    const double d = b.overlap[q], r = b.r_eff[q];
-    const bool virgin = d > delta_max[q];
-    const bool similarity = !(d < delta_e_ratio * r);
-    const double shifted = d - (delta_max[q] - delta_el[q]);
-    const bool bond = !virgin & !(shifted > 0.0);
-    const double u = shifted / r / bond_length;
-    const double kind_virgin = similarity ? 1.0 : 0.0, kind_unloading = bond ? 2.0 : 0.0;
-    const double bond_arg = universal ? 1.0 + u : u;
-    call_kind[q] = virgin ? kind_virgin : kind_unloading;
-    call_arg[q] = virgin ? d / r : bond_arg;
-    call_out[q] = 0.0; // (read in every lane below; the calls' lanes are overwritten)
+    const double d = b.overlap[q], shifted = d - (delta_max[q] - delta_el[q]);
+    const Storakers::Branch unloading = Storakers::unloading(law, b.r_eff[q], shifted);
+    force_of[q] = unloading.force, stiffness_of[q] = unloading.stiffness;
+    radius_of[q] = unloading.radius;
+    // (each select of its own comparison: GCC 12 left the loop scalar for selects of their
+    // combinations)
+    const double loads = d > delta_max[q] ? 1.0 : 0.0, unloads = shifted > 0.0 ? 0.0 : 2.0;
+    branch_of[q] = loads != 0.0 ? loads : unloads;
   }
-  // The contacts that need a call, packed (branch-free: every lane is written at position m, which
-  // advances only if it needs one), and the calls.
-  alignas(64) std::uint32_t calling[PairBatch::kCapacity];
-  std::size_t calls = 0;
+  // The others, packed (branch-free: every lane is written at position m, which advances only if
+  // it is on that branch), and their branches with their history.
+  alignas(64) std::uint32_t virgin[PairBatch::kCapacity], bonding[PairBatch::kCapacity];
+  std::size_t virgins = 0, bonds = 0;
   for (std::size_t q = 0; q < count; ++q) {
-    calling[calls] = static_cast<std::uint32_t>(q);
-    calls += call_kind[q] != 0.0 ? 1 : 0;
+    virgin[virgins] = bonding[bonds] = static_cast<std::uint32_t>(q);
+    virgins += branch_of[q] == 1.0 ? 1 : 0;
+    bonds += branch_of[q] == 2.0 ? 1 : 0;
   }
-  for (std::size_t c = 0; c < calls; ++c) {
-    const std::size_t q = calling[c];
-    call_out[q] = call_kind[q] == 1.0 ? std::pow(call_arg[q], exponent) : std::exp(call_arg[q]);
+  const auto state_of = [&](std::size_t q) {
+    Storakers::State s;
+    s.delta_max = delta_max[q], s.force_max = force_max[q], s.delta_el = delta_el[q];
+    s.p0 = p0[q], s.bonded = bonded[q];
+    return s;
+  };
+  const auto put = [&](std::size_t q, const Storakers::Branch& branch, const Storakers::State& s) {
+    force_of[q] = branch.force, stiffness_of[q] = branch.stiffness, radius_of[q] = branch.radius;
+    delta_max[q] = s.delta_max, force_max[q] = s.force_max, delta_el[q] = s.delta_el;
+    p0[q] = s.p0, bonded[q] = s.bonded;
+  };
+  for (std::size_t m = 0; m < virgins; ++m) {
+    const std::size_t q = virgin[m];
+    const Storakers::State s = state_of(q);
+    Storakers::State next = s;
+    const Storakers::Branch branch =
+        Storakers::virgin_loading(law, s, b.r_eff[q], b.overlap[q], next);
+    put(q, branch, next);
+  }
+  for (std::size_t m = 0; m < bonds; ++m) {
+    const std::size_t q = bonding[m];
+    const Storakers::State s = state_of(q);
+    Storakers::State next = s;
+    const double shifted = b.overlap[q] - (s.delta_max - s.delta_el);
+    const Storakers::Branch branch = Storakers::bond(law, s, b.r_eff[q], shifted, next);
+    put(q, branch, next);
   }
 #pragma omp simd
   for (std::size_t q = 0; q < lanes; ++q) {
-    const double d = b.overlap[q], r = b.r_eff[q], dmax = delta_max[q], p0_was = p0[q];
-    const bool virgin = d > dmax;
-    // Virgin loading (Storakers::loading): Hertz below delta_e, the similarity law above.
-    const bool similarity = !(d < delta_e_ratio * r);
-    const double a_hertz = std::sqrt(r * d);
-    const double f_hertz = four_thirds_e * a_hertz * d;
-    const double pressure_hertz = 1.5 * f_hertz / (M_PI * a_hertz * a_hertz);
-    const double radius2 = two_c2 * r * d; // Storakers::plastic_radius2
-    const double f_similarity = M_PI * r * r * sim_prefactor * call_out[q];
-    const double f_virgin = similarity ? f_similarity : f_hertz;
-    const double k_virgin = similarity ? exponent * f_similarity / d : two_e * a_hertz;
-    const double pressure = similarity ? f_similarity / (M_PI * radius2) : pressure_hertz;
-    const double a_virgin = similarity ? std::sqrt(radius2) : a_hertz;
-    const double recovery = 3.0 * f_virgin / four_e; // (std::pow(., 2.0) is this square)
-    root_arg[q] = recovery * recovery / r;
-    // Elastic un/reloading: Hertz in the shifted overlap.
-    const double shifted = d - (dmax - delta_el[q]);
-    const bool elastic = shifted > 0.0;
-    const double a_elastic = std::sqrt(r * shifted);
-    const double f_elastic = four_thirds_e * a_elastic * shifted;
-    // The tensile bond, while it holds (its area: Storakers::bond_area_over_r).
-    const double x = shifted / r, u = x / bond_length;
-    const bool broken = (bonded[q] != 0.0) & (x < breaks_below);
-    const double bonded_now = broken ? 0.0 : bonded[q];
-    const double a_max =
-        dmax < delta_e_ratio * r ? std::sqrt(r * dmax) : std::sqrt(two_c2 * r * dmax);
-    const double area = contact_area ? M_PI * a_max * a_max / r : M_PI * r;
-    const double area_over_r = bonded_now != 0.0 ? area : 0.0;
-    const double s0 = bond_ratio * p0_was;
-    const double e = call_out[q];
-    const double shape = universal ? -u * e : e;
-    const double slope = (universal ? -(1.0 + u) * e : e) / bond_length;
-    const double f_bond = -area_over_r * r * s0 * shape;
-    const double k_bond = std::abs(area_over_r * s0 * slope);
-    const double fe = virgin ? f_virgin : (elastic ? f_elastic : f_bond);
-    const double stiffness = virgin ? k_virgin : (elastic ? two_e * a_elastic : k_bond);
-    const double radius = virgin ? a_virgin : (elastic ? a_elastic : 0.0);
-    const double cn = damping * std::sqrt(stiffness * b.m_eff[q]);
-    const double fn = fe + cn * b.overlap_rate[q];
-    const double st = eight_g * radius;
+    const double cn = damping * std::sqrt(stiffness_of[q] * b.m_eff[q]);
+    const double fn = force_of[q] + cn * b.overlap_rate[q];
+    const double st = eight_g * radius_of[q];
     b.fn[q] = fn;
     b.kt[q] = st;
     b.ct[q] = damping * std::sqrt(st * b.m_eff[q]);
     b.limit[q] = friction * std::max(fn, 0.0);
-    stiffness_of[q] = stiffness;
-    const double p0_max = std::max(p0_was, pressure);
-    delta_max[q] = virgin ? d : dmax;
-    force_max[q] = virgin ? f_virgin : force_max[q];
-    p0[q] = virgin ? (branch_pressure ? pressure : p0_max) : p0_was;
-    bonded[q] = virgin ? bonded_when_pressed : (elastic ? bonded[q] : bonded_now);
-    call_kind[q] = virgin ? 1.0 : 0.0; // (now: which contacts take a cube root)
   }
-  for (std::size_t q = 0; q < count; ++q) // (the contacts alone: scalar calls)
-    if (call_kind[q] != 0.0) delta_el[q] = std::cbrt(root_arg[q]);
 }
 
 // contact/hertz_mindlin.hpp's evaluate() up to its spring (engine/hertz_mindlin_lane.hpp).
