@@ -63,8 +63,9 @@ struct PairBatch {
   // In, for add_rolling_torques_batch: the moments of inertia of i and j.
   alignas(64) double inertia_i[kCapacity]{}, inertia_j[kCapacity]{};
   // In and out of a batched normal part (engine/normal_batch.hpp): the law's own history values
-  // (Luding: [0] the largest overlap; the tabulated law: [0] h_max, [1] F0, [2] a0).
-  static constexpr std::size_t kHistoryValues = 5; // (Storakers' law holds five)
+  // (Luding: [0] the largest overlap; the tabulated law: [0] h_max, [1] F0, [2] a0; Storakers:
+  // [0] .. [4] its State's five).
+  static constexpr std::size_t kHistoryValues = 5;
   alignas(64) double history[kHistoryValues][kCapacity]{};
 };
 

@@ -1,9 +1,9 @@
 // The fast path of one wall's forces, for a wall whose particles all meet it with one law: each
 // run of 64 of its entries finds which touch (and, for a law that acts beyond contact, which it
 // still holds) and their sphere-wall kinematics (engine/wall_selection.hpp: eight at a time where
-// it can), evaluates the law's normal part contact by contact, then the tangential springs and
-// the rolling torques of the whole run in the batch kernels (engine/pair_batch.hpp). The results
-// are
+// it can), evaluates the law's normal part (Hertz-Mindlin's and Storakers' for the whole run,
+// engine/normal_batch.hpp; the others contact by contact), then the tangential springs and the
+// rolling torques of the whole run in the batch kernels (engine/pair_batch.hpp). The results are
 // World::compute_wall_forces' scalar loop's, bit for bit: the same operations in the same order,
 // and each particle meets a wall once.
 #include <algorithm>
