@@ -17,6 +17,7 @@ phase() {
 phase "setup" scripts/setup.sh
 phase "format" scripts/check_format.sh
 phase "release build" scripts/build.sh release
+phase "vectorised" scripts/check_vectorised.sh
 # One ctest for all of them (two at a time, one thread unless a test sets more): the longest
 # runs start first (COST), and no phase ends with one test running alone.
 phase "release tests" ctest --preset release-ci
