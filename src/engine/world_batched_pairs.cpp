@@ -28,25 +28,14 @@ namespace {
 // at a time.
 constexpr std::size_t kRowsBlock = 256;
 
-// A law whose normal part runs batched (engine/normal_batch.hpp), for the batch's contacts: the
-// spring (the State's first three words) and the history values at the given byte offsets of the
-// State into the batch, `normal_part()`, and the history values back (the springs are stored
-// later). None is opened (a cohesive law's caller marks those pulled beyond their range).
+// A law whose normal part runs batched (engine/law_in_batch.hpp's evaluate_normal_part_batched),
+// for the batch's pairs. None is opened (a cohesive law's caller marks those pulled beyond their
+// range).
 template <std::size_t N, class NormalPart>
-void evaluate_normal_part_batched(const std::array<std::size_t, N>& offsets, NormalPart normal_part,
-                                  const std::uint32_t* slot, ContactStore& c, PairBatch& b,
-                                  std::uint8_t* opened) {
-  static_assert(N <= PairBatch::kHistoryValues);
-  for (std::size_t q = 0; q < b.size; ++q) {
-    const double* s = c.state[slot[q]];
-    b.xix[q] = s[0], b.xiy[q] = s[1], b.xiz[q] = s[2];
-    for (std::size_t v = 0; v < N; ++v) b.history[v][q] = s[offsets[v] / sizeof(double)];
-  }
-  normal_part();
-  for (std::size_t q = 0; q < b.size; ++q) {
-    double* s = c.state[slot[q]];
-    for (std::size_t v = 0; v < N; ++v) s[offsets[v] / sizeof(double)] = b.history[v][q];
-  }
+void pairs_normal_part_batched(const std::array<std::size_t, N>& offsets, NormalPart normal_part,
+                               const std::uint32_t* slot, ContactStore& c, PairBatch& b,
+                               std::uint8_t* opened) {
+  evaluate_normal_part_batched(offsets, normal_part, slot, c.state, b);
   std::fill_n(opened, b.size, std::uint8_t{0});
 }
 
@@ -91,18 +80,18 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
   };
   if constexpr (std::is_same_v<Params, contact::Luding::Params>) {
     // The whole normal part in one vectorised pass (1.7x Hertz-Mindlin's touching work before).
-    evaluate_normal_part_batched(
+    pairs_normal_part_batched(
         std::array{offsetof(State, delta_max)}, [&] { evaluate_luding_normal_batch(params, b); },
         slot, c, b, opened);
   } else if constexpr (std::is_same_v<Params, contact::Tabulated::Params>) {
     // Likewise (its touching work was 2.3x Hertz-Mindlin's, contact by contact).
-    evaluate_normal_part_batched(
+    pairs_normal_part_batched(
         std::array{offsetof(State, h_max), offsetof(State, f0), offsetof(State, a0)},
         [&] { evaluate_tabulated_normal_batch(params, b); }, slot, c, b, opened);
   } else if constexpr (std::is_same_v<Params, contact::SoEquilibrium::Params>) {
     // Likewise, its update of h_eq contact by contact where it moves (1.5-1.75x Hertz-Mindlin's
     // whole run per contact before, contact by contact).
-    evaluate_normal_part_batched(
+    pairs_normal_part_batched(
         std::array{offsetof(State, h_eq), offsetof(State, fused)},
         [&] { evaluate_so_equilibrium_normal_batch(params, dt, b); }, slot, c, b, opened);
   } else if constexpr (std::is_same_v<Params, contact::Storakers::Params>) {
@@ -110,10 +99,9 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     // Hertz-Mindlin's whole run per contact before, contact by contact); a bond that broke beyond
     // contact opens the pair, as each_contact() finds it.
     double stiffness[PairBatch::kCapacity]; // (the walls' sums read it; the pairs do not)
-    evaluate_normal_part_batched(
-        std::array{offsetof(State, delta_max), offsetof(State, force_max),
-                   offsetof(State, delta_el), offsetof(State, p0), offsetof(State, bonded)},
-        [&] { evaluate_storakers_normal_batch(params, b, stiffness); }, slot, c, b, opened);
+    pairs_normal_part_batched(
+        kStorakersHistory, [&] { evaluate_storakers_normal_batch(params, b, stiffness); }, slot, c,
+        b, opened);
     for (std::size_t q = 0; q < b.size; ++q)
       opened[q] = b.overlap[q] <= 0.0 && b.history[4][q] == 0.0;
   } else if constexpr (std::is_same_v<Params, contact::Eepa::Params>) {
@@ -122,7 +110,7 @@ void evaluate_law(const contact::ContactModel& model, PairBatch& b, const std::u
     using Hertzian = contact::eepa_detail::FixedExponents<3, 3>;
     using Linear = contact::eepa_detail::FixedExponents<2, 2>;
     if (Hertzian::fit(params)) { // and at 3/2 its whole normal part batched
-      evaluate_normal_part_batched(
+      pairs_normal_part_batched(
           std::array{offsetof(State, delta_max), offsetof(State, delta_p), offsetof(State, k_adh)},
           [&] { evaluate_eepa_hertzian_normal_batch(params, b); }, slot, c, b, opened);
     } else if (Linear::fit(params))

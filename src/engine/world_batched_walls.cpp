@@ -38,29 +38,13 @@ void evaluate_wall_law(const contact::ContactModel& model, PairBatch& b, const s
   if constexpr (std::is_same_v<Params, contact::HertzMindlin::Params>) {
     // Its normal part in one vectorised pass (its State is the spring alone): a die wall's
     // contacts cost 1.6 times a particle pair's, contact by contact.
-    for (std::size_t q = 0; q < b.size; ++q) {
-      const double* xi = wc.state[entry[q]];
-      b.xix[q] = xi[0], b.xiy[q] = xi[1], b.xiz[q] = xi[2];
-    }
-    evaluate_hertz_mindlin_normal_batch(params, b, stiffness);
+    evaluate_normal_part_batched(
+        std::array<std::size_t, 0>{},
+        [&] { evaluate_hertz_mindlin_normal_batch(params, b, stiffness); }, entry, wc.state, b);
   } else if constexpr (std::is_same_v<Params, contact::Storakers::Params>) {
-    // Its normal part batched too (engine/normal_batch.hpp): the spring and the five history
-    // values in, the history out.
-    constexpr std::array offsets{offsetof(State, delta_max), offsetof(State, force_max),
-                                 offsetof(State, delta_el), offsetof(State, p0),
-                                 offsetof(State, bonded)};
-    for (std::size_t q = 0; q < b.size; ++q) {
-      const double* s = wc.state[entry[q]];
-      b.xix[q] = s[0], b.xiy[q] = s[1], b.xiz[q] = s[2];
-      for (std::size_t v = 0; v < offsets.size(); ++v)
-        b.history[v][q] = s[offsets[v] / sizeof(double)];
-    }
-    evaluate_storakers_normal_batch(params, b, stiffness);
-    for (std::size_t q = 0; q < b.size; ++q) {
-      double* s = wc.state[entry[q]];
-      for (std::size_t v = 0; v < offsets.size(); ++v)
-        s[offsets[v] / sizeof(double)] = b.history[v][q];
-    }
+    evaluate_normal_part_batched(
+        kStorakersHistory, [&] { evaluate_storakers_normal_batch(params, b, stiffness); }, entry,
+        wc.state, b);
   } else {
     for (std::size_t q = 0; q < b.size; ++q) {
       const contact::Kinematics kin = kinematics_of(b, q, dt);
