@@ -55,14 +55,24 @@ int sweep_command(const tamp::io::Model& model, const tamp::process::RunOptions&
   return kRunError;
 }
 
+// ", mostly on 1 of 2 threads (measured fastest)" where the run chose its count by timing.
+std::string threads_used(const tamp::process::RunSummary& s) {
+  if (!s.threads_adapted || s.steps_on_threads.empty()) return "";
+  auto most = s.steps_on_threads.front();
+  for (const auto& c : s.steps_on_threads)
+    if (c.second > most.second) most = c;
+  return fmt::format(", mostly on {} of {} threads (measured fastest)", most.first, s.threads_most);
+}
+
 int run_command(const std::string& case_path, const std::vector<std::string>& overrides,
                 const tamp::process::RunOptions& opts) {
   const tamp::io::Model model = tamp::io::load_case(case_path, overrides);
   for (const auto& w : model.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (model.sweep) return sweep_command(model, opts);
   const auto s = tamp::process::run_case(model, opts);
-  fmt::print("tamp {}: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s)\n",
-             tamp::kVersion, s.particles, s.steps, s.wall_clock, s.particle_steps_per_second);
+  fmt::print("tamp {}: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s){}\n",
+             tamp::kVersion, s.particles, s.steps, s.wall_clock, s.particle_steps_per_second,
+             threads_used(s));
   fmt::print(
       "  peak punch pressure {:.4g} Pa ({:.4g} N), max relative density {:.4f}, final {:.4f}, "
       "axial elastic recovery {:.4f}\n",
@@ -91,8 +101,11 @@ int main(int argc, char** argv) {
   run->add_option("case", case_path, "case file (TOML)")->required();
   run->add_flag("--force", run_opts.force, "overwrite an existing output directory");
   run->add_option("--threads", run_opts.threads,
-                  "OpenMP threads (default: the case's, else all cores)")
+                  "the most OpenMP threads (default: the case's, else all cores); the run steps "
+                  "on the count it measures fastest, unless --fixed-threads")
       ->check(CLI::Range(1, 1024));
+  run->add_flag("--fixed-threads", run_opts.fixed_threads,
+                "step on exactly --threads threads (simulation.adapt_threads = false)");
   run->add_option("--output", run_opts.out_dir,
                   "output directory (default: the case's [output] dir)");
   run->add_flag("--quiet", quiet, "no progress line");

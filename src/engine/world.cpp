@@ -1,6 +1,7 @@
 #include "engine/world.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -564,6 +565,21 @@ void World::step() {
 }
 
 void World::advance() {
+  // The step's time, for the choice of its thread count (measured over the whole step: the list
+  // builds included, which the threads share too).
+  std::chrono::steady_clock::time_point step_start;
+  if (thread_choice_) {
+    const int threads = thread_choice_->threads();
+    if (threads != omp_get_max_threads()) omp_set_num_threads(threads);
+    step_start = std::chrono::steady_clock::now();
+  }
+  advance_on_set_threads();
+  if (thread_choice_)
+    thread_choice_->record(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
+}
+
+void World::advance_on_set_threads() {
   if (!forces_valid_) compute_forces();
   auto& p = particles;
   const std::size_t n = p.size();

@@ -2,6 +2,7 @@
 // The state of a simulation and its time step: particles, walls, contacts, laws.
 // The process stages drive the walls and read measurements; they never touch the force loop.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "engine/position_radius_rows.hpp"
 #include "engine/rigid_bodies.hpp"
 #include "engine/stage_clock.hpp"
+#include "engine/thread_count_choice.hpp"
 #include "engine/two_skin_search.hpp"
 #include "engine/wall.hpp"
 #include "engine/wall_contacts.hpp"
@@ -134,6 +136,21 @@ public:
     return s;
   }
 
+  // Steps on as many of `most` threads as its own timings find fastest (engine/
+  // thread_count_choice.hpp), from the next step on; `most` <= 1 steps on the threads set by
+  // OpenMP, as before. The same bits on any count.
+  void choose_threads(int most, ThreadChoiceSettings settings = {}) {
+    if (most > 1)
+      thread_choice_.emplace(most, settings);
+    else
+      thread_choice_.reset();
+  }
+  // Probes the thread counts again at the next step (a new stage).
+  void probe_threads() {
+    if (thread_choice_) thread_choice_->probe_now();
+  }
+  const std::optional<ThreadCountChoice>& thread_choice() const noexcept { return thread_choice_; }
+
   std::size_t capped_particles() const noexcept { return capped_; }
   double kinetic_energy() const;
 
@@ -148,6 +165,7 @@ public:
   void load(BinaryReader& in);
 
 private:
+  void advance_on_set_threads(); // advance() on omp_get_max_threads()
   void rebuild_neighbours();
   void reorder_particles();
   // Re-numbers particles: slot k takes the particle of old slot order[k]; slots not listed are
@@ -258,6 +276,7 @@ private:
   double max_speed2_ = 0.0;        // of the last step
   std::size_t capped_ = 0;         // particles slowed to the velocity cap in the last step
   bool time_stages_ = false;
+  std::optional<ThreadCountChoice> thread_choice_;
   StageSeconds stage_seconds_;
   // The batched pair stage's calls and, per thread on average, their scans of the candidates, in
   // stage_ticks(): the scan's share of the pair stage.

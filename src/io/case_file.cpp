@@ -1618,6 +1618,7 @@ private:
                                 .value_or(s.rayleigh_fraction);
       s.threads =
           static_cast<int>(r.integer("threads", Need::optional, Bounds{0, 1024}).value_or(0));
+      s.adapt_threads = r.boolean("adapt_threads", Need::optional).value_or(true);
       if (const toml::array* g = r.array("gravity", Need::optional)) {
         if (g->size() != 3) {
           r.error("gravity", "expected three accelerations [gx, gy, gz] in m/s^2");
@@ -1929,6 +1930,9 @@ std::string describe(const Model& m) {
                                           s.rayleigh_fraction)
                             : "given",
                   s.threads == 0 ? std::string("0  # all available") : std::to_string(s.threads));
+  o += fmt::format("adapt_threads = {}  # {}\n", s.adapt_threads,
+                   s.adapt_threads ? "the fastest count up to threads, measured"
+                                   : "threads exactly");
   o += fmt::format("gravity = [{:g}, {:g}, {:g}]\nskin = {:.6g}\n", s.gravity.x, s.gravity.y,
                    s.gravity.z, s.skin);
   o += fmt::format("unsafe_time_step = {}\nmax_overlap = {:g}  # of R*\nmax_speed = {:g}\n"

@@ -216,6 +216,9 @@ struct Simulation {
   bool dt_auto = true;
   double rayleigh_fraction = 0.2;
   int threads = 0; // 0: all available
+  // Step on as many of `threads` as the run's own timings find fastest (engine/
+  // thread_count_choice.hpp); false: on `threads` exactly.
+  bool adapt_threads = true;
   Vec3 gravity{0.0, 0.0, -9.81};
   double skin = 0.0;             // [m]
   bool unsafe_time_step = false; // accept a time step above the stability limit (with a warning)

@@ -168,6 +168,10 @@ public:
     for (const auto& w : model.warnings) summary_.warnings.push_back(w);
     pvd_.set_path((out_ / "particles.pvd").string());
     contacts_pvd_.set_path((out_ / "contacts.pvd").string());
+    summary_.threads_most = omp_get_max_threads();
+    summary_.threads_adapted =
+        model.simulation.adapt_threads && !options.fixed_threads && summary_.threads_most > 1;
+    if (summary_.threads_adapted) world_.choose_threads(summary_.threads_most);
   }
 
   RunSummary run() {
@@ -381,6 +385,7 @@ private:
     stage_->begin(ctx_);
     solid_ = analysis::solid_volume(world_.particles);
     world_.ensure_forces();
+    world_.probe_threads(); // the new stage's work per step may favour another count
     stage_steps_before_ = world_.steps();
     row(); // every stage's start is a row, as its end is
     if (stage_index_ == 0) {
@@ -551,6 +556,10 @@ private:
           break;
         }
     summary_.steps = world_.steps();
+    if (const auto& choice = world_.thread_choice()) {
+      for (std::size_t k = 0; k < choice->candidates().size(); ++k)
+        summary_.steps_on_threads.emplace_back(choice->candidates()[k], choice->steps_on()[k]);
+    }
     summary_.particle_steps_per_second =
         summary_.wall_clock > 0 ? static_cast<double>(summary_.particles) *
                                       static_cast<double>(summary_.steps) / summary_.wall_clock
@@ -635,6 +644,11 @@ private:
 
 RunSummary run_case(const io::Model& model, const RunOptions& options) {
   const int threads = options.threads > 0 ? options.threads : model.simulation.threads;
+  // The count the run leaves behind is the one it was given (a chosen count is the run's own).
+  struct RestoreThreads {
+    int count = omp_get_max_threads();
+    ~RestoreThreads() { omp_set_num_threads(count); }
+  } restore;
   if (threads > 0) omp_set_num_threads(threads);
   Runner runner(model, options);
   return runner.run();

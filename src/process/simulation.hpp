@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/compaction_fits.hpp"
@@ -16,11 +17,12 @@
 namespace tamp::process {
 
 struct RunOptions {
-  std::string out_dir;  // empty: the case's [output] dir
-  bool force = false;   // overwrite an existing output directory
-  bool progress = true; // progress line on stderr
-  int threads = 0;      // 0: the case's setting
-  bool resume = false;  // continue from the checkpoint in the output directory
+  std::string out_dir;        // empty: the case's [output] dir
+  bool force = false;         // overwrite an existing output directory
+  bool progress = true;       // progress line on stderr
+  int threads = 0;            // 0: the case's setting
+  bool fixed_threads = false; // on `threads` exactly, whatever the case's adapt_threads
+  bool resume = false;        // continue from the checkpoint in the output directory
 };
 
 struct StageRecord {
@@ -42,6 +44,12 @@ struct RunSummary {
   std::vector<std::int64_t> class_counts; // per size class of the case, in the die at the end
   std::int64_t steps = 0;
   double wall_clock = 0.0;
+  // The threads the steps ran on (this session's steps, a resumed run's since it resumed): the
+  // most allowed, whether the count was chosen by timing (simulation.adapt_threads), and the
+  // steps on each count tried.
+  int threads_most = 1;
+  bool threads_adapted = false;
+  std::vector<std::pair<int, std::int64_t>> steps_on_threads;
   double particle_steps_per_second = 0.0;
   double peak_pressure = 0.0, peak_force = 0.0;
   double max_relative_density = 0.0, final_relative_density = 0.0;

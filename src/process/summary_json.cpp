@@ -99,6 +99,18 @@ void write_summary(const std::string& path, const io::Model& model, const RunSum
   o += fmt::format("  \"time_step_s\": {},\n  \"steps\": {},\n", num(model.simulation.dt), s.steps);
   o += fmt::format("  \"wall_clock_s\": {},\n  \"particle_steps_per_second\": {},\n",
                    num(s.wall_clock), num(s.particle_steps_per_second));
+  // The threads: the most allowed and, where the run chose among them by timing its steps, the
+  // steps on each count it tried (the results do not depend on them).
+  o += fmt::format("  \"threads\": {{\"most\": {}, \"adapted\": {}", s.threads_most,
+                   s.threads_adapted);
+  if (!s.steps_on_threads.empty()) {
+    o += ", \"steps_on\": {";
+    for (std::size_t k = 0; k < s.steps_on_threads.size(); ++k)
+      o += fmt::format("{}\"{}\": {}", k ? ", " : "", s.steps_on_threads[k].first,
+                       s.steps_on_threads[k].second);
+    o += "}";
+  }
+  o += "},\n";
   o += fmt::format("  \"peak_punch_pressure_Pa\": {},\n  \"peak_punch_force_N\": {},\n",
                    num(s.peak_pressure), num(s.peak_force));
   o += fmt::format("  \"max_relative_density\": {},\n  \"final_relative_density\": {},\n",

@@ -45,6 +45,7 @@ def comparable_summary(path):
     s = json.loads(Path(path).read_text())
     for k in ("wall_clock_s", "particle_steps_per_second"):
         s.pop(k)
+    s["threads"].pop("steps_on", None)  # timed, as the wall clock is (and this session's)
     return s
 
 

@@ -39,6 +39,15 @@ for key in ("peak_punch_pressure_Pa", "max_relative_density", "final_relative_de
             "particle_steps_per_second", "tamp_version"):
     check(key in summary, f"summary.json lacks {key}")
 check(summary["particles"] == 400, "summary: particle count")
+# The threads: the most allowed, and where the run chose its count by timing (two cores or more),
+# the steps on each count it tried, which add up to the run's steps.
+threads = summary.get("threads", {})
+check(threads.get("most", 0) >= 1 and threads.get("adapted") == (threads.get("most", 0) > 1),
+      f"summary threads: {threads}")
+if threads.get("adapted"):
+    steps_on = threads.get("steps_on", {})
+    check(set(steps_on) >= {"1", str(threads["most"])} and sum(steps_on.values()) == summary["steps"],
+          f"summary threads steps_on: {threads}")
 
 with open(out / "timeseries.csv", newline="") as f:
     rows = list(csv.DictReader(f))

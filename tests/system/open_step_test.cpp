@@ -116,6 +116,47 @@ TEST(OpenStep, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_EQ(capped_one + one.capped_particles(), capped_two + two.capped_particles());
 }
 
+// The thread count chosen by timing (engine/thread_count_choice.hpp), here probed at every step
+// so that it switches between one and two threads every few steps, on a settled bed under the
+// punch (enough candidate pairs for the pair stage's two threads): the same bits as one thread.
+TEST(OpenStep, AThreadCountThatChangesBetweenStepsGivesTheSameBits) {
+  const std::string text =
+      test::replaced(test::test_data("small_die.toml"), "count = 400", "count = 600");
+  const io::Model model = io::parse_case(text, "small_die.toml", "");
+  test::StageRunner r(model);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  r.run(0);
+  r.run(1);
+  auto press = process::make_stage(model.stages[2]);
+  r.ctx.stage_start = r.world.time();
+  press->begin(r.ctx); // the punch moves: the copies press as it would
+  r.world.ensure_forces();
+  ASSERT_GT(r.world.contacts().size(), engine::kParallelMin);
+  engine::World one = r.world, chosen = r.world;
+  engine::ThreadChoiceSettings every_step;
+  every_step.window_seconds = 0.0;
+  every_step.window_steps = 1;
+  every_step.rounds = 1;
+  every_step.first_hold_seconds = every_step.longest_hold_seconds = 0.0;
+  chosen.choose_threads(2, every_step);
+  const std::int64_t rebuilds_before = one.rebuilds();
+  for (int k = 0; k < 4000; ++k) {
+    omp_set_num_threads(1);
+    one.advance();
+    chosen.advance(); // sets its own count
+  }
+  one.finish_step();
+  chosen.finish_step();
+  omp_set_num_threads(threads);
+  const auto& steps_on = chosen.thread_choice()->steps_on();
+  EXPECT_GT(steps_on[0], 1000); // both counts ran, switching all along
+  EXPECT_GT(steps_on[1], 1000);
+  EXPECT_GT(one.rebuilds() - rebuilds_before, 5); // across new lists and orders too
+  EXPECT_GT(one.touching_pairs(), 600u);
+  EXPECT_TRUE(same_state(one, chosen));
+}
+
 TEST(OpenStep, AddingAParticleClosesTheStepFirst) {
   const io::Model model = capped_die();
   test::StageRunner r(model);
