@@ -36,6 +36,7 @@ void ThreadCountChoice::start_probe() {
   per_step_.assign(candidates_.size(), {});
   window_ = 0;
   window_seconds_ = 0.0;
+  probe_seconds_ = 0.0;
   window_steps_ = 0;
   current_ = candidate_of_window(0);
   skip_step_ = true; // the first step on a new count pays for the switch (its splits, its caches)
@@ -52,6 +53,7 @@ void ThreadCountChoice::record(double seconds) {
     if (held_seconds_ >= hold_seconds_) start_probe();
     return;
   }
+  probe_seconds_ += seconds;
   if (skip_step_) {
     skip_step_ = false;
     return;
@@ -84,9 +86,10 @@ void ThreadCountChoice::finish_probe() {
     if (cost < best_cost) best = k, best_cost = cost;
   }
   // A choice that a probe confirms is held twice as long each time; a new one from the start.
-  hold_seconds_ = chosen_before_ && best == chosen_
-                      ? std::min(2.0 * hold_seconds_, settings_.longest_hold_seconds)
-                      : settings_.first_hold_seconds;
+  const double hold = chosen_before_ && best == chosen_
+                          ? std::min(2.0 * hold_seconds_, settings_.longest_hold_seconds)
+                          : settings_.first_hold_seconds;
+  hold_seconds_ = std::max(hold, settings_.hold_per_probe * probe_seconds_);
   chosen_ = best;
   chosen_before_ = true;
   current_ = best;

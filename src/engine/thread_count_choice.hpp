@@ -22,6 +22,9 @@ struct ThreadChoiceSettings {
   int rounds = 3;                   // windows per candidate in a probe (their median is compared)
   double first_hold_seconds = 20.0; // the choice held after a probe that changed it
   double longest_hold_seconds = 160.0; // doubled up to this while probes confirm it
+  // And never less than this many times the probe's own time: on a bed whose step takes 0.2 s a
+  // probe takes 10 s, half of it on the worse counts (about 2 % of the time held).
+  double hold_per_probe = 50.0;
 };
 
 class ThreadCountChoice {
@@ -42,6 +45,8 @@ public:
   // Steps run on each candidate so far, probes included.
   const std::vector<std::int64_t>& steps_on() const noexcept { return steps_on_; }
   std::int64_t probes() const noexcept { return probes_; }
+  // How long the present choice is held, in seconds of steps (after a probe).
+  double hold_seconds() const noexcept { return hold_seconds_; }
 
 private:
   void start_probe();
@@ -57,7 +62,7 @@ private:
   std::vector<std::vector<double>> per_step_; // per candidate, this probe's windows [s per step]
   std::size_t current_ = 0, chosen_ = 0, window_ = 0;
   bool probing_ = false, chosen_before_ = false, skip_step_ = false;
-  double window_seconds_ = 0.0, held_seconds_ = 0.0, hold_seconds_ = 0.0;
+  double window_seconds_ = 0.0, held_seconds_ = 0.0, hold_seconds_ = 0.0, probe_seconds_ = 0.0;
   std::int64_t window_steps_ = 0, probes_ = 0;
 };
 

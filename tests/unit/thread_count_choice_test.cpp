@@ -11,7 +11,8 @@
 namespace tamp::engine {
 namespace {
 
-// Windows of two steps at least (no least time), two rounds, holds of 1 s doubled up to 4 s.
+// Windows of two steps at least (no least time), two rounds, holds of 1 s doubled up to 4 s
+// whatever the probe's time.
 ThreadChoiceSettings quick() {
   ThreadChoiceSettings s;
   s.window_seconds = 0.0;
@@ -19,6 +20,7 @@ ThreadChoiceSettings quick() {
   s.rounds = 2;
   s.first_hold_seconds = 1.0;
   s.longest_hold_seconds = 4.0;
+  s.hold_per_probe = 0.0;
   return s;
 }
 
@@ -122,6 +124,19 @@ TEST(ThreadCountChoice, HoldsAChoiceThenProbesAgainLongerEachTimeItIsConfirmed) 
   run_probe(c, one_faster);
   EXPECT_EQ(c.threads(), 1);
   EXPECT_EQ(hold_steps(one_faster), 8);
+}
+
+TEST(ThreadCountChoice, ALongProbeIsHeldAtLeastItsTimesTheSettingsFactor) {
+  ThreadChoiceSettings s = quick();
+  s.hold_per_probe = 50.0;
+  ThreadCountChoice c(2, s);
+  // Steps of 0.5 s (a large bed): the probe's 11 steps take 5.5 s, so the choice is held for
+  // 275 s, not the first hold's 1 s.
+  run_probe(c, [](int, int) { return 0.5; });
+  EXPECT_DOUBLE_EQ(c.hold_seconds(), 275.0);
+  ThreadCountChoice quick_steps(2, s); // steps of 1 ms: the first hold
+  run_probe(quick_steps, [](int, int) { return 1e-3; });
+  EXPECT_DOUBLE_EQ(quick_steps.hold_seconds(), 1.0);
 }
 
 TEST(ThreadCountChoice, ProbeNowProbesAtTheNextStep) {
