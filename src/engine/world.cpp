@@ -375,7 +375,6 @@ void World::compute_pair_forces() {
 
 void World::compute_wall_forces() {
   auto& p = particles;
-  const std::size_t n = p.size();
   const double dt = settings_.dt;
   update_wall_entries();
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -427,6 +426,11 @@ void World::compute_wall_forces() {
     }
     max_overlap_ratio_ = std::max(max_overlap_ratio_, worst);
   }
+  sum_wall_forces();
+}
+
+void World::sum_wall_forces() {
+  const std::size_t n = particles.size();
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const WallContacts& wc = wall_contacts_[w];
     // A particle without an entry adds exact zeros: the sums over the entries have the bits of
@@ -522,17 +526,25 @@ void World::compute_forces() {
     const StageTimer timer(time_stages_, stage_seconds_.neighbours);
     rebuild_neighbours();
   }
+  // The walls in the pair stage's region where they all take the batched path: each thread meets
+  // them with its own particles, after their pair forces, without a barrier per wall.
+  const bool batched_pairs = uniform_pair_model_ >= 0 && !reference_only_;
+  const bool walls_with_pairs = batched_pairs && walls_all_batched();
   {
     const StageTimer timer(time_stages_, stage_seconds_.pairs);
-    if (uniform_pair_model_ >= 0 && !reference_only_) { // sets force = gravity + pair forces
-      compute_pair_forces_batched(preset);
+    if (batched_pairs) { // sets force = gravity + pair forces (and the walls')
+      if (walls_with_pairs) update_wall_entries();
+      compute_pair_forces_batched(preset, walls_with_pairs);
     } else {
       compute_pair_forces();
       gather_forces(); // sets force = gravity + pair forces
     }
   }
   const StageTimer timer(time_stages_, stage_seconds_.walls);
-  compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
+  if (walls_with_pairs) // (the pair stage's timer took the walls' time; thread 0's is moved)
+    sum_wall_forces();
+  else
+    compute_wall_forces(); // adds wall forces, each particle in a fixed wall order
   gather_body_forces();
   forces_valid_ = true;
 }

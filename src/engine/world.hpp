@@ -11,6 +11,7 @@
 #include "engine/contact_store.hpp"
 #include "engine/largest_drifts.hpp"
 #include "engine/neighbour_search.hpp"
+#include "engine/particle_ownership.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/position_radius_rows.hpp"
 #include "engine/rigid_bodies.hpp"
@@ -183,7 +184,8 @@ private:
   // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
   // whose particle pairs all have one law. `forces_preset`: the forces are the weights already
   // and the torques zero (forces_preset_).
-  void compute_pair_forces_batched(bool forces_preset);
+  // `walls`: the walls' forces too, in the same region (walls_all_batched(); the entries updated).
+  void compute_pair_forces_batched(bool forces_preset, bool walls);
   // The one law of every particle pair, or -1: set at each neighbour-list build.
   void find_uniform_pair_model();
   int uniform_pair_model_ = -1;
@@ -200,6 +202,18 @@ private:
   std::vector<double> thread_share_;                 // of the work, per thread
   std::vector<double> thread_seconds_, thread_work_; // measured since the last split
   int shared_threads_ = 0;
+  // The particles each thread sums and meets the walls for (engine/particle_ownership.hpp).
+  ParticleOwnership owned_;
+  std::vector<const contact::ContactModel*> wall_models_; // the pair stage's, per wall
+  // Whether every wall takes its batched path (batched_wall_model): the walls then run in the pair
+  // stage's parallel region, each thread on its own particles' entries.
+  bool walls_all_batched() const;
+  // The wall forces without the entries' update, on the entries begin .. end - 1 of wall w;
+  // returns the largest overlap ratio (engine/world_batched_walls.cpp).
+  double wall_forces_of_entries(std::size_t w, const contact::ContactModel& model,
+                                std::size_t begin, std::size_t end, const double* rows);
+  // The walls' totals from their entries (force, normal force, stiffness, contacts).
+  void sum_wall_forces();
   void compute_wall_forces();
   // A wall's fast path (engine/world_batched_walls.cpp): its model if every particle material
   // meets the wall with that one (a cohesive one too: its scan holds the bonded entries apart),

@@ -4,6 +4,7 @@
 // The results are the scalar path's (world.cpp), bit for bit.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <new>
 #include <omp.h>
@@ -187,6 +188,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
     done += work[b];
   }
   batch_work_ = std::move(work);
+  owned_.split_like_pairs(c.pairs, thread_first_batch_, PairBatch::kCapacity, n);
   // The thread of a pair: the last range that starts at or before its batch.
   auto thread_of = [&](std::uint32_t pair) {
     const std::size_t b = pair / PairBatch::kCapacity;
@@ -209,7 +211,7 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
   shared_threads_ = threads;
 }
 
-void World::compute_pair_forces_batched(const bool forces_preset) {
+void World::compute_pair_forces_batched(const bool forces_preset, const bool with_walls) {
   const contact::ContactModel& model = models_[static_cast<std::size_t>(uniform_pair_model_)];
   const auto* hertz_mindlin = std::get_if<contact::HertzMindlin::Params>(&model.law);
   // The whole of Hertz-Mindlin in one kernel (its rolling friction added after it); any other law
@@ -226,21 +228,29 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
   // The rows serve the scans eight at a time only (the walls' too, which follow).
   const bool rows = avx512_available();
   if (rows) position_radius_.resize(n_particles);
-  const int threads = np >= kParallelMin ? omp_get_max_threads() : 1;
+  // The walls share the region where the bed is large enough for threads at all (a wall's own
+  // regions take them from kParallelMin entries).
+  const int threads =
+      np >= kParallelMin || (with_walls && n_particles >= kParallelMin) ? omp_get_max_threads() : 1;
   std::size_t touching = 0;
-  double worst = 0.0, scan_ticks = 0.0;
+  double worst = 0.0, scan_ticks = 0.0, wall_seconds = 0.0;
   const bool clock = time_stages_;
   const std::uint64_t call_start = clock ? stage_ticks() : 0;
+  std::uint64_t wall_ticks = 0;
+  // Marked before the region (the region's team is `threads` strong: OpenMP's dynamic
+  // adjustment is off), so that no `single` and its barrier is needed in it.
+  if (shared_threads_ != threads || shared_.size() != n_particles ||
+      c.result_rows() != ContactStore::ResultRows::listed)
+    mark_shared_particles(threads, std::max<std::size_t>(batches, 1));
+  // The walls' models, found once (they read the materials present at the last build).
+  std::vector<const contact::ContactModel*>& wall_models = wall_models_;
+  wall_models.clear();
+  if (with_walls)
+    for (const Wall& wall : walls) wall_models.push_back(batched_wall_model(wall));
   // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
   parallel_region(threads, [&](const std::size_t t, const std::size_t t_count) {
     std::size_t my_touching = 0;
     double my_worst = 0.0, my_scan_ticks = 0.0;
-#pragma omp single
-    {
-      if (shared_threads_ != static_cast<int>(t_count) || shared_.size() != n_particles ||
-          c.result_rows() != ContactStore::ResultRows::listed)
-        mark_shared_particles(static_cast<int>(t_count), std::max<std::size_t>(batches, 1));
-    }           // (the barrier at the end of `single`: every thread sees the marks)
     if (rows) { // the scans' rows of position and radius (engine/position_radius_rows.hpp)
 #pragma omp for schedule(static)
       for (std::size_t b = 0; b < n_particles; b += kRowsBlock)
@@ -337,21 +347,47 @@ void World::compute_pair_forces_batched(const bool forces_preset) {
       scan_ticks += my_scan_ticks;
     }
 #pragma omp barrier
-    // The shared particles, as gather_forces() sums them: gravity, then every pair in order.
-#pragma omp for schedule(static)
-    for (std::size_t s = 0; s < shared_list_.size(); ++s) {
+    // The shared particles, as gather_forces() sums them: gravity, then every pair in order; each
+    // by the thread that owns it (engine/particle_ownership.hpp), which meets the walls with it
+    // next.
+    const ParticleRange mine = owned_.of(t, t_count, n_particles);
+    const ParticleRange my_shared = part_in(shared_list_, mine);
+    for (std::size_t s = my_shared.begin; s < my_shared.end; ++s) {
       const std::uint32_t i = shared_list_[s];
       const ContactStore::Sums sums = c.sums_of(i, p.mass[i] * g);
       p.force[i] = sums.force;
       p.torque[i] = sums.torque;
+    }
+    if (with_walls) { // each particle's walls in their order, after its pair forces
+      const auto wall_start = clock && t == 0 ? std::chrono::steady_clock::now()
+                                              : std::chrono::steady_clock::time_point{};
+      const std::uint64_t wall_tick_start = clock && t == 0 ? stage_ticks() : 0;
+      double my_wall_worst = 0.0;
+      const double* wall_rows = rows ? position_radius_.data() : nullptr; // (eight at a time)
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        const ParticleRange entries = part_in(wall_contacts_[w].particle, mine);
+        my_wall_worst =
+            std::max(my_wall_worst, wall_forces_of_entries(w, *wall_models[w], entries.begin,
+                                                           entries.end, wall_rows));
+      }
+      if (clock && t == 0) {
+        wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        wall_ticks = stage_ticks() - wall_tick_start;
+      }
+#pragma omp critical(tamp_pair_stage_totals)
+      worst = std::max(worst, my_wall_worst);
     }
   });
   position_radius_current_ = rows; // (copied in the region above)
   touching_pairs_ = touching;
   max_overlap_ratio_ = worst;
   if (clock) {
-    pair_ticks_ += static_cast<double>(stage_ticks() - call_start);
+    // The walls' time (thread 0's) is theirs, not the pair stage's.
+    pair_ticks_ += static_cast<double>(stage_ticks() - call_start - wall_ticks);
     scan_ticks_ += scan_ticks / static_cast<double>(threads);
+    stage_seconds_.pairs -= wall_seconds;
+    stage_seconds_.walls += wall_seconds;
   }
 }
 

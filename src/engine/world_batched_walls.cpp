@@ -73,60 +73,79 @@ const contact::ContactModel* World::batched_wall_model(const Wall& wall) const {
   return common;
 }
 
-double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
-                                          const contact::ContactModel& model) {
+bool World::walls_all_batched() const {
+  for (const Wall& wall : walls)
+    if (batched_wall_model(wall) == nullptr) return false;
+  return true;
+}
+
+double World::wall_forces_of_entries(const std::size_t w, const contact::ContactModel& model,
+                                     const std::size_t begin, const std::size_t end,
+                                     const double* rows) {
   auto& p = particles;
+  const Wall& wall = walls[w];
+  WallContacts& wc = wall_contacts_[w];
   const double dt = settings_.dt;
   const Vec3 v_wall = wall.velocity();
-  const std::size_t count = wc.size();
-  const std::size_t runs = (count + PairBatch::kCapacity - 1) / PairBatch::kCapacity;
-  double worst = 0.0;
   // A cohesive law's contacts are held beyond contact while their bonds hold (Storakers' bonding
   // cost its die benchmark's walls three times Hertz-Mindlin's, in the scalar loop).
   const bool holds_apart = model.acts_beyond_contact();
-  const double* rows = avx512_available() ? position_radius_rows() : nullptr; // (eight at a time)
-  // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
-  parallel_region(count >= kParallelMin ? omp_get_max_threads() : 1, [&](std::size_t, std::size_t) {
-    double my_worst = 0.0;
-    PairBatch& b = this_threads_batch();
-    std::uint32_t entry[PairBatch::kCapacity];
-    double stiffness[PairBatch::kCapacity];
-#pragma omp for schedule(static)
-    for (std::size_t run = 0; run < runs; ++run) {
-      const std::size_t end = std::min(count, (run + 1) * PairBatch::kCapacity);
-      WallSelection selected;
-      selected.worst = my_worst;
-      select_wall_touching(wall, wc, p, rows, v_wall, holds_apart, run * PairBatch::kCapacity, end,
-                           b, entry, selected);
-      for (std::size_t o = 0; o < selected.opened; ++o) wc.open(selected.opened_entry[o]);
-      my_worst = selected.worst;
-      const std::size_t n = selected.touching;
-      b.size = n;
-      for_law_alternative(model.law, [&](auto law) {
-        evaluate_wall_law<decltype(law)::value>(model, b, entry, wc, dt, stiffness);
-      });
-      // The j side of the batch (the wall's) is computed too and not read.
-      if (model.rolling_friction > 0.0) add_rolling_torques_batch(model.rolling_friction, dt, b);
-      for (std::size_t q = 0; q < n; ++q) {
-        const std::size_t e = entry[q], i = wc.particle[e];
-        if (holds_apart && selected.held[q] && !contact::still_bonded(model, wc.state[e])) {
-          wc.open(e); // held apart, and its bond broke in this evaluation
-          continue;
-        }
-        double* xi = wc.state[e]; // the tangential spring, at the State's start for every law
-        xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
-        wc.touching[e] = 1;
-        const Vec3 f_wall{b.fx[q], b.fy[q], b.fz[q]};
-        wc.force_on_wall[e] = f_wall;
-        wc.normal_force[e] = b.fn[q];
-        wc.stiffness[e] = stiffness[q];
-        p.force[i] -= f_wall;
-        p.torque[i] += Vec3{b.tix[q], b.tiy[q], b.tiz[q]};
+  double worst = 0.0;
+  PairBatch& b = this_threads_batch();
+  std::uint32_t entry[PairBatch::kCapacity];
+  double stiffness[PairBatch::kCapacity];
+  for (std::size_t start = begin; start < end; start += PairBatch::kCapacity) {
+    WallSelection selected;
+    selected.worst = worst;
+    select_wall_touching(wall, wc, p, rows, v_wall, holds_apart, start,
+                         std::min(end, start + PairBatch::kCapacity), b, entry, selected);
+    for (std::size_t o = 0; o < selected.opened; ++o) wc.open(selected.opened_entry[o]);
+    worst = selected.worst;
+    const std::size_t n = selected.touching;
+    b.size = n;
+    for_law_alternative(model.law, [&](auto law) {
+      evaluate_wall_law<decltype(law)::value>(model, b, entry, wc, dt, stiffness);
+    });
+    // The j side of the batch (the wall's) is computed too and not read.
+    if (model.rolling_friction > 0.0) add_rolling_torques_batch(model.rolling_friction, dt, b);
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t e = entry[q], i = wc.particle[e];
+      if (holds_apart && selected.held[q] && !contact::still_bonded(model, wc.state[e])) {
+        wc.open(e); // held apart, and its bond broke in this evaluation
+        continue;
       }
+      double* xi = wc.state[e]; // the tangential spring, at the State's start for every law
+      xi[0] = b.ox[q], xi[1] = b.oy[q], xi[2] = b.oz[q];
+      wc.touching[e] = 1;
+      const Vec3 f_wall{b.fx[q], b.fy[q], b.fz[q]};
+      wc.force_on_wall[e] = f_wall;
+      wc.normal_force[e] = b.fn[q];
+      wc.stiffness[e] = stiffness[q];
+      p.force[i] -= f_wall;
+      p.torque[i] += Vec3{b.tix[q], b.tiy[q], b.tiz[q]};
     }
+  }
+  return worst;
+}
+
+double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
+                                          const contact::ContactModel& model) {
+  const std::size_t w = static_cast<std::size_t>(&wall - walls.data());
+  const std::size_t count = wc.size();
+  const double* rows = avx512_available() ? position_radius_rows() : nullptr; // (eight at a time)
+  double worst = 0.0;
+  // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
+  parallel_region(count >= kParallelMin ? omp_get_max_threads() : 1,
+                  [&](const std::size_t t, const std::size_t threads) {
+                    // Each thread the entries of the particles it owns.
+                    const ParticleRange mine =
+                        threads > 1 ? part_in(wc.particle, owned_.of(t, threads, particles.size()))
+                                    : ParticleRange{0, count};
+                    const double my_worst =
+                        wall_forces_of_entries(w, model, mine.begin, mine.end, rows);
 #pragma omp critical(tamp_wall_stage_worst)
-    worst = std::max(worst, my_worst);
-  });
+                    worst = std::max(worst, my_worst);
+                  });
   return worst;
 }
 

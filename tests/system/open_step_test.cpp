@@ -139,6 +139,7 @@ TEST(OpenStep, AThreadCountThatChangesBetweenStepsGivesTheSameBits) {
   every_step.window_steps = 1;
   every_step.rounds = 1;
   every_step.first_hold_seconds = every_step.longest_hold_seconds = 0.0;
+  every_step.hold_per_probe = 0.0;
   chosen.choose_threads(2, every_step);
   const std::int64_t rebuilds_before = one.rebuilds();
   for (int k = 0; k < 4000; ++k) {
