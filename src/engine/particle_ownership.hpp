@@ -36,8 +36,9 @@ public:
     first_[0] = 0;
     for (std::size_t t = 1; t < threads; ++t) {
       const std::size_t k = first_batch[t] * batch_size;
-      const std::size_t i = k < pairs.size() ? pairs[k].i : n_particles;
-      first_[t] = std::clamp(i / 8 * 8, first_[t - 1], n_particles);
+      // (A thread without pairs owns nothing.)
+      const std::size_t i = k < pairs.size() ? pairs[k].i / 8 * 8 : n_particles;
+      first_[t] = std::clamp(i, first_[t - 1], n_particles);
     }
   }
 
