@@ -69,13 +69,30 @@ void ThreadCountChoice::next_window() {
   window_seconds_ = 0.0;
   window_steps_ = 0;
   const std::size_t windows = candidates_.size() * static_cast<std::size_t>(settings_.rounds);
-  if (++window_ == windows) {
+  if (++window_ == windows || decided()) {
     finish_probe();
     return;
   }
   const std::size_t next = candidate_of_window(window_);
   if (next != current_) skip_step_ = true;
   current_ = next;
+}
+
+bool ThreadCountChoice::decided() const {
+  // After whole rounds, past half of them: a candidate whose every window so far cost less than
+  // every other candidate's has the least median whatever the rounds left measure (more than half
+  // of each one's windows are in), so they are not run.
+  const std::size_t n = candidates_.size();
+  const std::size_t rounds = static_cast<std::size_t>(settings_.rounds);
+  if (window_ % n != 0 || 2 * (window_ / n) <= rounds) return false;
+  for (std::size_t a = 0; a < n; ++a) {
+    const double worst_a = *std::max_element(per_step_[a].begin(), per_step_[a].end());
+    bool below_all = true;
+    for (std::size_t b = 0; b < n && below_all; ++b)
+      if (b != a) below_all = worst_a < *std::min_element(per_step_[b].begin(), per_step_[b].end());
+    if (below_all) return true;
+  }
+  return false;
 }
 
 void ThreadCountChoice::finish_probe() {

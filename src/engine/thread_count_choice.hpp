@@ -52,6 +52,7 @@ private:
   void start_probe();
   void next_window();
   void finish_probe();
+  bool decided() const; // the probe's choice is known before its last rounds
   // The candidate of window w of the probe: the rounds alternate their order (A B, B A, A B, ...)
   // so that a drift of the host's speed falls on both alike and a switch is saved per round.
   std::size_t candidate_of_window(std::size_t w) const noexcept;

@@ -75,6 +75,25 @@ TEST(ThreadCountChoice, RoundsAlternateTheirOrderAndSkipEachSwitchsFirstStep) {
   EXPECT_EQ(c.steps_on()[0] + c.steps_on()[1], 11);
 }
 
+TEST(ThreadCountChoice, AProbeEndsOnceItsChoiceIsKnown) {
+  ThreadChoiceSettings s = quick();
+  s.rounds = 3;
+  // Two threads faster in every window: after two of the three rounds no third window can change
+  // the medians' order (11 steps: the rounds 1 2 and 2 1, each switch with an uncounted step).
+  ThreadCountChoice clear(2, s);
+  EXPECT_EQ(run_probe(clear, [](int threads, int) { return threads == 2 ? 1e-3 : 2e-3; }).size(),
+            11u);
+  EXPECT_EQ(clear.threads(), 2);
+  // Windows that overlap: all three rounds (the third's 1 needs no switch, its 2 does).
+  ThreadCountChoice close(2, s);
+  EXPECT_EQ(
+      run_probe(close, [](int threads,
+                          int step) { return threads == 2 ? 1e-3 : (step < 3 ? 0.9e-3 : 1.1e-3); })
+          .size(),
+      16u);
+  EXPECT_EQ(close.threads(), 2); // medians 1.1 against 1.0 ms
+}
+
 TEST(ThreadCountChoice, ASwitchsSlowFirstStepDoesNotCount) {
   ThreadCountChoice c(2, quick());
   int last = 0;
