@@ -4,6 +4,7 @@
 #include <immintrin.h>
 
 #include "engine/avx512.hpp"
+#include "engine/position_radius_rows.hpp"
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design.
@@ -14,6 +15,12 @@
 namespace tamp::engine {
 
 namespace {
+// Particle i's row of position and radius (PositionRadiusRows' layout).
+inline void write_row(const IntegrationArrays& a, std::size_t i) noexcept {
+  double* row = a.rows + PositionRadiusRows::kWidth * i;
+  row[0] = a.x[i].x, row[1] = a.x[i].y, row[2] = a.x[i].z, row[3] = a.radius[i];
+}
+
 void integrate_one(const IntegrationArrays& a, const IntegrationStep& s, std::size_t i,
                    IntegrationTotals& out) noexcept {
   if (s.closing) {
@@ -28,6 +35,7 @@ void integrate_one(const IntegrationArrays& a, const IntegrationStep& s, std::si
     a.torque[i] = {};
   }
   a.x[i] += s.dt * a.v[i];
+  if (a.rows != nullptr) write_row(a, i);
   if (a.x_at_build != nullptr) out.drifts.add(norm2(a.x[i] - a.x_at_build[i]));
 }
 
@@ -133,6 +141,8 @@ void integrate_particles_one_by_one(const IntegrationArrays& a, const Integratio
     store_eight(a.v + i, v);
     store_eight(a.omega + i, w);
     store_eight(a.x + i, x);
+    if (a.rows != nullptr)
+      for (std::size_t l = i; l < i + 8; ++l) write_row(a, l);
     if (a.mass != nullptr) { // the weights m g, the torques zero
       const __m512d m = _mm512_loadu_pd(a.mass + i);
       Eight weight;

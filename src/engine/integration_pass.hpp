@@ -50,6 +50,12 @@ struct IntegrationArrays {
   const double* kick_omega = nullptr; // dt/2 / I per particle
   const Vec3* x_at_build = nullptr;   // null: no displacement measured
   const double* mass = nullptr;       // null: the forces and torques are left as they are
+  // With `rows`, the pass also writes each particle's new position and its radius as its row of
+  // the pair stage's scan (engine/position_radius_rows.hpp: x, y, z, r at rows + 4 i), which the
+  // pair stage would otherwise copy in a pass of its own (3 % of a 200k bed's step) behind a
+  // barrier.
+  const double* radius = nullptr;
+  double* rows = nullptr;
 };
 
 struct IntegrationStep {

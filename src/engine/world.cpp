@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/diagnostics.hpp"
+#include "engine/avx512.hpp"
 #include "engine/contact_geometry.hpp"
 #include "engine/deterministic_sum.hpp"
 #include "engine/integration_pass.hpp"
@@ -518,6 +519,7 @@ void World::gather_forces() {
 void World::compute_forces() {
   // Taken at once: a call that throws leaves no preset behind for a later one.
   const bool preset = std::exchange(forces_preset_, false);
+  bool rows_written = std::exchange(rows_written_, false);
   if (!drift_checked_ && !rebuild_pending_) drifts_ = drifts_since_build();
   drift_checked_ = false;
   const bool rebuild = rebuild_pending_ || drifts_.exceed(settings_.skin);
@@ -525,6 +527,7 @@ void World::compute_forces() {
   if (rebuild) {
     const StageTimer timer(time_stages_, stage_seconds_.neighbours);
     rebuild_neighbours();
+    rows_written = false; // (the particles may be in a new order)
   }
   // The walls in the pair stage's region where they all take the batched path: each thread meets
   // them with its own particles, after their pair forces, without a barrier per wall.
@@ -534,7 +537,7 @@ void World::compute_forces() {
     const StageTimer timer(time_stages_, stage_seconds_.pairs);
     if (batched_pairs) { // sets force = gravity + pair forces (and the walls')
       if (walls_with_pairs) update_wall_entries();
-      compute_pair_forces_batched(preset, walls_with_pairs);
+      compute_pair_forces_batched(preset, walls_with_pairs, rows_written);
     } else {
       compute_pair_forces();
       gather_forces(); // sets force = gravity + pair forces
@@ -613,6 +616,10 @@ void World::advance_on_set_threads() {
   // kicks have read them: that stage's own pass over the particles was 5 % of a wide size
   // distribution's run (forces_preset_).
   const bool preset = uniform_pair_model_ >= 0 && !reference_only_;
+  // And the pair stage's rows of position and radius, where it reads them (the scans eight at a
+  // time) and nothing moves a particle after the pass (attached particles, clumps' members).
+  const bool rows = preset && avx512_available() && attached_slots_.empty() && bodies_.size() == 0;
+  if (rows) position_radius_.resize(n);
   const IntegrationArrays arrays{p.x.data(),
                                  p.v.data(),
                                  p.omega.data(),
@@ -621,7 +628,9 @@ void World::advance_on_set_threads() {
                                  kick_v_.data(),
                                  kick_omega_.data(),
                                  check_drift ? x_at_build_.data() : nullptr,
-                                 preset ? p.mass.data() : nullptr};
+                                 preset ? p.mass.data() : nullptr,
+                                 rows ? p.radius.data() : nullptr,
+                                 rows ? position_radius_.data() : nullptr};
   const IntegrationStep how{dt, settings_.velocity_cap, closing, gravity_per_mass()};
   double vmax2 = 0.0;
   std::size_t capped = 0;
@@ -669,6 +678,7 @@ void World::advance_on_set_threads() {
   drift_checked_ = check_drift;
   drifts_ = drifts;
   forces_preset_ = preset;
+  rows_written_ = rows;
   compute_forces();
   refresh_kicks(); // a rebuild may have re-ordered the particles: an open step's readers need them
   // Attached particles and clumps take their velocities from their wall and body after the kick:

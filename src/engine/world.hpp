@@ -185,7 +185,8 @@ private:
   // whose particle pairs all have one law. `forces_preset`: the forces are the weights already
   // and the torques zero (forces_preset_).
   // `walls`: the walls' forces too, in the same region (walls_all_batched(); the entries updated).
-  void compute_pair_forces_batched(bool forces_preset, bool walls);
+  // `rows_written`: the rows of position and radius are current (World::rows_written_).
+  void compute_pair_forces_batched(bool forces_preset, bool walls, bool rows_written);
   // The one law of every particle pair, or -1: set at each neighbour-list build.
   void find_uniform_pair_model();
   int uniform_pair_model_ = -1;
@@ -262,6 +263,9 @@ private:
   // batched pair stage that follows it (which then skips its own pass that sets them); taken
   // and cleared by the compute_forces() that follows.
   bool forces_preset_ = false;
+  // The step's particles' pass wrote the pair stage's rows of position and radius (taken by the
+  // compute_forces() that follows it, unless it re-orders the particles).
+  bool rows_written_ = false;
   // The particles' rows of position and radius for the batched stages' scans, copied by the
   // batched pair stage (in its parallel region) or else by position_radius_rows(); current
   // until the next compute_forces() (the positions do not move within it). (Written by step()'s

@@ -211,7 +211,8 @@ void World::mark_shared_particles(int threads, std::size_t batches) {
   shared_threads_ = threads;
 }
 
-void World::compute_pair_forces_batched(const bool forces_preset, const bool with_walls) {
+void World::compute_pair_forces_batched(const bool forces_preset, const bool with_walls,
+                                        const bool rows_written) {
   const contact::ContactModel& model = models_[static_cast<std::size_t>(uniform_pair_model_)];
   const auto* hertz_mindlin = std::get_if<contact::HertzMindlin::Params>(&model.law);
   // The whole of Hertz-Mindlin in one kernel (its rolling friction added after it); any other law
@@ -251,7 +252,9 @@ void World::compute_pair_forces_batched(const bool forces_preset, const bool wit
   parallel_region(threads, [&](const std::size_t t, const std::size_t t_count) {
     std::size_t my_touching = 0;
     double my_worst = 0.0, my_scan_ticks = 0.0;
-    if (rows) { // the scans' rows of position and radius (engine/position_radius_rows.hpp)
+    // The scans' rows of position and radius (engine/position_radius_rows.hpp), unless the
+    // particles' pass wrote them.
+    if (rows && !rows_written) {
 #pragma omp for schedule(static)
       for (std::size_t b = 0; b < n_particles; b += kRowsBlock)
         position_radius_.copy(p, b, std::min(n_particles, b + kRowsBlock));

@@ -27,9 +27,10 @@ namespace {
 
 struct Particles {
   std::vector<Vec3> x, v, omega, force, torque, x_at_build;
-  std::vector<double> kick_v, kick_omega, mass;
+  std::vector<double> kick_v, kick_omega, mass, radius;
+  std::vector<double> rows; // 4 per particle, a NaN where the pass wrote none
 
-  IntegrationArrays arrays(bool drift, bool weights) {
+  IntegrationArrays arrays(bool drift, bool weights, bool with_rows) {
     return {x.data(),
             v.data(),
             omega.data(),
@@ -38,7 +39,9 @@ struct Particles {
             kick_v.data(),
             kick_omega.data(),
             drift ? x_at_build.data() : nullptr,
-            weights ? mass.data() : nullptr};
+            weights ? mass.data() : nullptr,
+            with_rows ? radius.data() : nullptr,
+            with_rows ? rows.data() : nullptr};
   }
 };
 
@@ -62,7 +65,9 @@ Particles draw(std::size_t n, unsigned seed) {
     p.kick_v.push_back(std::pow(10.0, 1.0 + 2.0 * u(rng)));
     p.kick_omega.push_back(std::pow(10.0, 5.0 + 2.0 * u(rng)));
     p.mass.push_back(std::pow(10.0, -6.0 + 2.0 * u(rng)));
+    p.radius.push_back(1e-4 * (1.5 + u(rng)));
   }
+  p.rows.assign(4 * n, std::numeric_limits<double>::quiet_NaN());
   return p;
 }
 
@@ -85,13 +90,15 @@ void expect_same(const IntegrationTotals& a, const IntegrationTotals& b) {
 
 // Both ways over begin .. end of the same particles; each result compared.
 // With `weights`, the forces and torques of begin .. end-1 are then m g and zero, and the others'
-// as they were; without, every force and torque is as it was.
+// as they were; without, every force and torque is as it was. With `rows`, the rows of begin ..
+// end-1 are then the new positions and the radii (as PositionRadiusRows::copy() writes them), the
+// others' untouched.
 void compare(const Particles& start, std::size_t begin, std::size_t end, const IntegrationStep& s,
-             bool drift, bool weights, IntegrationTotals* totals = nullptr) {
+             bool drift, bool weights, IntegrationTotals* totals = nullptr, bool rows = true) {
   Particles one = start, eight = start;
   IntegrationTotals t1, t8;
-  integrate_particles_one_by_one(one.arrays(drift, weights), s, begin, end, t1);
-  integrate_particles_by_eight(eight.arrays(drift, weights), s, begin, end, t8);
+  integrate_particles_one_by_one(one.arrays(drift, weights, rows), s, begin, end, t1);
+  integrate_particles_by_eight(eight.arrays(drift, weights, rows), s, begin, end, t8);
   EXPECT_TRUE(upper_vector_state_clean()) << "begin " << begin << " end " << end;
   expect_same(one.x, eight.x, "position");
   expect_same(one.v, eight.v, "velocity");
@@ -105,6 +112,16 @@ void compare(const Particles& start, std::size_t begin, std::size_t end, const I
                       start.mass[i] * s.gravity.z};
     EXPECT_TRUE(same_vec(eight.force[i], set ? weight : start.force[i])) << "force of " << i;
     EXPECT_TRUE(same_vec(eight.torque[i], set ? Vec3{} : start.torque[i])) << "torque of " << i;
+    for (const Particles* q : {&one, &eight}) {
+      const double* row = q->rows.data() + 4 * i;
+      if (rows && i >= begin && i < end) {
+        EXPECT_TRUE(same_bits(row[0], q->x[i].x) && same_bits(row[1], q->x[i].y) &&
+                    same_bits(row[2], q->x[i].z) && same_bits(row[3], q->radius[i]))
+            << "row of " << i;
+      } else {
+        EXPECT_TRUE(std::isnan(row[0]) && std::isnan(row[3])) << "row of " << i << " written";
+      }
+    }
   }
   if (totals != nullptr) *totals = t1;
 }
@@ -131,7 +148,8 @@ TEST(IntegrationPass, EightAtATimeGivesTheBitsOfOneAtATime) {
         for (std::size_t begin = 0; begin < 9; ++begin)
           for (std::size_t end = 60; end <= 75; ++end) {
             IntegrationTotals t;
-            compare(p, begin, end, step_of(cap, closing), drift, (begin + end) % 2 == 0, &t);
+            compare(p, begin, end, step_of(cap, closing), drift, (begin + end) % 2 == 0, &t,
+                    (begin + end) % 3 != 0);
             capped += t.capped;
             EXPECT_TRUE(!drift || t.drifts.second > 0.0);
             EXPECT_TRUE(!closing || t.largest_v2 > 0.0);
