@@ -15,10 +15,9 @@
 namespace tamp::engine {
 
 namespace {
-// Particle i's row of position and radius (PositionRadiusRows' layout).
+// Particle i's row of position and radius.
 inline void write_row(const IntegrationArrays& a, std::size_t i) noexcept {
-  double* row = a.rows + PositionRadiusRows::kWidth * i;
-  row[0] = a.x[i].x, row[1] = a.x[i].y, row[2] = a.x[i].z, row[3] = a.radius[i];
+  PositionRadiusRows::set(a.rows, i, a.x[i], a.radius[i]);
 }
 
 void integrate_one(const IntegrationArrays& a, const IntegrationStep& s, std::size_t i,

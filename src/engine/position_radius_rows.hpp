@@ -11,6 +11,7 @@
 #include <immintrin.h>
 #include <vector>
 
+#include "core/vec3.hpp"
 #include "engine/particle_store.hpp"
 
 namespace tamp::engine {
@@ -26,12 +27,14 @@ public:
     offset_ = ((kAlignment - address % kAlignment) % kAlignment) / sizeof(double);
     rows_ = n;
   }
+  // Row i of the rows at `rows`: position x and radius r.
+  static void set(double* rows, std::size_t i, const Vec3& x, double r) noexcept {
+    double* row = rows + kWidth * i;
+    row[0] = x.x, row[1] = x.y, row[2] = x.z, row[3] = r;
+  }
   // Rows begin .. end-1 from the particles' positions and radii.
   void copy(const ParticleStore& p, std::size_t begin, std::size_t end) noexcept {
-    double* row = data() + kWidth * begin;
-    for (std::size_t i = begin; i < end; ++i, row += kWidth) {
-      row[0] = p.x[i].x, row[1] = p.x[i].y, row[2] = p.x[i].z, row[3] = p.radius[i];
-    }
+    for (std::size_t i = begin; i < end; ++i) set(data(), i, p.x[i], p.radius[i]);
   }
   std::size_t size() const noexcept { return rows_; }
   double* data() noexcept { return storage_.data() + offset_; }

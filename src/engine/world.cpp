@@ -382,8 +382,7 @@ void World::compute_wall_forces() {
     const Wall& wall = walls[w];
     WallContacts& wc = wall_contacts_[w];
     if (const contact::ContactModel* batched = batched_wall_model(wall)) {
-      max_overlap_ratio_ =
-          std::max(max_overlap_ratio_, compute_wall_forces_batched(wall, wc, *batched));
+      max_overlap_ratio_ = std::max(max_overlap_ratio_, compute_wall_forces_batched(w, *batched));
       continue;
     }
     const Vec3 v_wall = wall.velocity();
@@ -532,7 +531,7 @@ void World::compute_forces() {
   // The walls in the pair stage's region where they all take the batched path: each thread meets
   // them with its own particles, after their pair forces, without a barrier per wall.
   const bool batched_pairs = uniform_pair_model_ >= 0 && !reference_only_;
-  const bool walls_with_pairs = batched_pairs && walls_all_batched();
+  const bool walls_with_pairs = batched_pairs && find_batched_wall_models();
   {
     const StageTimer timer(time_stages_, stage_seconds_.pairs);
     if (batched_pairs) { // sets force = gravity + pair forces (and the walls')

@@ -184,7 +184,8 @@ private:
   // The batched path of compute_pair_forces and gather_forces (engine/pair_batch.hpp), for a bed
   // whose particle pairs all have one law. `forces_preset`: the forces are the weights already
   // and the torques zero (forces_preset_).
-  // `walls`: the walls' forces too, in the same region (walls_all_batched(); the entries updated).
+  // `walls`: the walls' forces too, in the same region (find_batched_wall_models(); the entries
+  // updated).
   // `rows_written`: the rows of position and radius are current (World::rows_written_).
   void compute_pair_forces_batched(bool forces_preset, bool walls, bool rows_written);
   // The one law of every particle pair, or -1: set at each neighbour-list build.
@@ -205,10 +206,11 @@ private:
   int shared_threads_ = 0;
   // The particles each thread sums and meets the walls for (engine/particle_ownership.hpp).
   ParticleOwnership owned_;
-  std::vector<const contact::ContactModel*> wall_models_; // the pair stage's, per wall
-  // Whether every wall takes its batched path (batched_wall_model): the walls then run in the pair
-  // stage's parallel region, each thread on its own particles' entries.
-  bool walls_all_batched() const;
+  // Whether every wall takes its batched path (batched_wall_model), their models then in
+  // wall_models_: the walls run in the pair stage's parallel region, each thread on its own
+  // particles' entries.
+  bool find_batched_wall_models();
+  std::vector<const contact::ContactModel*> wall_models_; // per wall
   // The wall forces without the entries' update, on the entries begin .. end - 1 of wall w;
   // returns the largest overlap ratio (engine/world_batched_walls.cpp).
   double wall_forces_of_entries(std::size_t w, const contact::ContactModel& model,
@@ -221,8 +223,7 @@ private:
   // and the wall is active, else null (the scalar loop);
   // the wall's forces by batches, returning the largest overlap ratio.
   const contact::ContactModel* batched_wall_model(const Wall& wall) const;
-  double compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
-                                     const contact::ContactModel& model);
+  double compute_wall_forces_batched(std::size_t w, const contact::ContactModel& model);
   std::vector<std::uint8_t> material_present_; // per material: a particle has it (at the rebuild)
   // Each wall's entries (WallContacts): the particles that may touch it before the next
   // neighbour-list build (within one skin of it at that build), or every particle where a
@@ -266,10 +267,12 @@ private:
   // The step's particles' pass wrote the pair stage's rows of position and radius (taken by the
   // compute_forces() that follows it, unless it re-orders the particles).
   bool rows_written_ = false;
-  // The particles' rows of position and radius for the batched stages' scans, copied by the
-  // batched pair stage (in its parallel region) or else by position_radius_rows(); current
-  // until the next compute_forces() (the positions do not move within it). (Written by step()'s
-  // particles' pass instead, as it moves them, they cost that pass what the copy costs: tried.)
+  // The particles' rows of position and radius for the batched stages' scans: written by the
+  // step's particles' pass as it moves them (rows_written_), else copied by the batched pair stage
+  // (in its parallel region) or by position_radius_rows(); current until the next
+  // compute_forces() (the positions do not move within it). (Tried once before and found to cost
+  // the pass what the copy cost; measured again with the walls in the pair region, 1-2 % at 200k
+  // and on two threads: the copy had a barrier of its own.)
   PositionRadiusRows position_radius_;
   bool position_radius_current_ = false;
   const double* position_radius_rows();

@@ -243,11 +243,6 @@ void World::compute_pair_forces_batched(const bool forces_preset, const bool wit
   if (shared_threads_ != threads || shared_.size() != n_particles ||
       c.result_rows() != ContactStore::ResultRows::listed)
     mark_shared_particles(threads, std::max<std::size_t>(batches, 1));
-  // The walls' models, found once (they read the materials present at the last build).
-  std::vector<const contact::ContactModel*>& wall_models = wall_models_;
-  wall_models.clear();
-  if (with_walls)
-    for (const Wall& wall : walls) wall_models.push_back(batched_wall_model(wall));
   // (engine/parallel_region.hpp: on one thread, no OpenMP team and none of its barriers)
   parallel_region(threads, [&](const std::size_t t, const std::size_t t_count) {
     std::size_t my_touching = 0;
@@ -370,7 +365,7 @@ void World::compute_pair_forces_batched(const bool forces_preset, const bool wit
       for (std::size_t w = 0; w < walls.size(); ++w) {
         const ParticleRange entries = part_in(wall_contacts_[w].particle, mine);
         my_wall_worst =
-            std::max(my_wall_worst, wall_forces_of_entries(w, *wall_models[w], entries.begin,
+            std::max(my_wall_worst, wall_forces_of_entries(w, *wall_models_[w], entries.begin,
                                                            entries.end, wall_rows));
       }
       if (clock && t == 0) {

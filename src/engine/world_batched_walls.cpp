@@ -73,9 +73,13 @@ const contact::ContactModel* World::batched_wall_model(const Wall& wall) const {
   return common;
 }
 
-bool World::walls_all_batched() const {
-  for (const Wall& wall : walls)
-    if (batched_wall_model(wall) == nullptr) return false;
+bool World::find_batched_wall_models() {
+  wall_models_.clear();
+  for (const Wall& wall : walls) {
+    const contact::ContactModel* m = batched_wall_model(wall);
+    if (m == nullptr) return false;
+    wall_models_.push_back(m);
+  }
   return true;
 }
 
@@ -128,9 +132,8 @@ double World::wall_forces_of_entries(const std::size_t w, const contact::Contact
   return worst;
 }
 
-double World::compute_wall_forces_batched(const Wall& wall, WallContacts& wc,
-                                          const contact::ContactModel& model) {
-  const std::size_t w = static_cast<std::size_t>(&wall - walls.data());
+double World::compute_wall_forces_batched(const std::size_t w, const contact::ContactModel& model) {
+  const WallContacts& wc = wall_contacts_[w];
   const std::size_t count = wc.size();
   const double* rows = avx512_available() ? position_radius_rows() : nullptr; // (eight at a time)
   double worst = 0.0;

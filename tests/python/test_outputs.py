@@ -23,8 +23,8 @@ def check(cond, what):
         failures.append(what)
 
 
-r = subprocess.run([tamp, "run", str(case), "--output", str(out), "--force", "--quiet"],
-                   capture_output=True, text=True, timeout=600)
+r = subprocess.run([tamp, "run", str(case), "--output", str(out), "--force", "--quiet",
+                    "--threads", "2", "--fixed-threads"], capture_output=True, text=True, timeout=600)
 check(r.returncode == 0, f"tamp run failed: {r.returncode} {r.stderr}")
 
 # A second run into the same directory without --force is refused and leaves the results alone.
@@ -39,15 +39,9 @@ for key in ("peak_punch_pressure_Pa", "max_relative_density", "final_relative_de
             "particle_steps_per_second", "tamp_version"):
     check(key in summary, f"summary.json lacks {key}")
 check(summary["particles"] == 400, "summary: particle count")
-# The threads: the most allowed, and where the run chose its count by timing (two cores or more),
-# the steps on each count it tried, which add up to the run's steps.
+# The threads: the most allowed, and not chosen by timing (--fixed-threads): no steps per count.
 threads = summary.get("threads", {})
-check(threads.get("most", 0) >= 1 and threads.get("adapted") == (threads.get("most", 0) > 1),
-      f"summary threads: {threads}")
-if threads.get("adapted"):
-    steps_on = threads.get("steps_on", {})
-    check(set(steps_on) >= {"1", str(threads["most"])} and sum(steps_on.values()) == summary["steps"],
-          f"summary threads steps_on: {threads}")
+check(threads == {"most": 2, "adapted": False}, f"summary threads: {threads}")
 
 with open(out / "timeseries.csv", newline="") as f:
     rows = list(csv.DictReader(f))

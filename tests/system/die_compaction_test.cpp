@@ -190,24 +190,48 @@ TEST(DieCompactionEngine, PunchForceIsTheSumOfItsContactForces) {
   EXPECT_GT(m.stress.von_mises(), 0.0);
 }
 
+// One thread, two fixed and two chosen by timing (simulation.adapt_threads): the same output.
 TEST(DieCompactionEngineSlow, OneAndTwoThreadsGiveIdenticalOutput) {
   const io::Model model = io::load_case(kCase);
-  std::string series[2];
-  for (int t = 1; t <= 2; ++t) {
+  const int threads_before = omp_get_max_threads();
+  struct Run {
+    int threads;
+    bool fixed;
+    std::string name;
+  };
+  const Run runs[] = {{1, true, "one"}, {2, true, "two"}, {2, false, "chosen"}};
+  std::string series[3], snapshot[3];
+  for (std::size_t r = 0; r < 3; ++r) {
     process::RunOptions o;
-    o.out_dir = (fs::path(testing::TempDir()) / ("tamp_threads_" + std::to_string(t))).string();
+    o.out_dir = (fs::path(testing::TempDir()) / ("tamp_threads_" + runs[r].name)).string();
     o.force = true;
     o.progress = false;
-    o.threads = t;
-    process::run_case(model, o);
-    series[t - 1] = slurp(fs::path(o.out_dir) / "timeseries.csv");
-    EXPECT_EQ(slurp(fs::path(o.out_dir) / "particles_0004.vtp").size() > 1000, true);
+    o.threads = runs[r].threads;
+    o.fixed_threads = runs[r].fixed;
+    const process::RunSummary s = process::run_case(model, o);
+    series[r] = slurp(fs::path(o.out_dir) / "timeseries.csv");
+    snapshot[r] = slurp(fs::path(o.out_dir) / "particles_0004.vtp");
+    EXPECT_GT(snapshot[r].size(), 1000u);
+    EXPECT_EQ(s.threads_most, runs[r].threads) << runs[r].name;
+    EXPECT_EQ(s.threads_adapted, !runs[r].fixed) << runs[r].name;
+    EXPECT_EQ(omp_get_max_threads(), threads_before) << "the run left its own count behind";
+    if (!runs[r].fixed) { // its steps on each count tried: one and two, every step counted
+      ASSERT_EQ(s.steps_on_threads.size(), 2u);
+      EXPECT_EQ(s.steps_on_threads[0].first, 1);
+      EXPECT_EQ(s.steps_on_threads[1].first, 2);
+      EXPECT_GT(s.steps_on_threads[0].second, 0);
+      EXPECT_GT(s.steps_on_threads[1].second, 0);
+      EXPECT_EQ(s.steps_on_threads[0].second + s.steps_on_threads[1].second, s.steps);
+    } else {
+      EXPECT_TRUE(s.steps_on_threads.empty());
+    }
   }
   ASSERT_GT(series[0].size(), 1000u);
-  EXPECT_TRUE(series[0] == series[1]) << "timeseries.csv differs between 1 and 2 threads";
-  // The last snapshots too: positions and velocities to the last digit written.
-  EXPECT_EQ(slurp(fs::path(testing::TempDir()) / "tamp_threads_1" / "particles_0004.vtp"),
-            slurp(fs::path(testing::TempDir()) / "tamp_threads_2" / "particles_0004.vtp"));
+  for (std::size_t r = 1; r < 3; ++r) {
+    EXPECT_TRUE(series[0] == series[r]) << "timeseries.csv differs: " << runs[r].name;
+    // The last snapshots too: positions and velocities to the last digit written.
+    EXPECT_TRUE(snapshot[0] == snapshot[r]) << "particles_0004.vtp differs: " << runs[r].name;
+  }
 }
 
 TEST(DieCompactionEngine, AnExistingOutputDirectoryIsNotOverwritten) {
