@@ -1,13 +1,15 @@
 #pragma once
-// Whether this processor runs AVX-512 (F): the one test that chooses the hand-written kernels
-// (the candidate pairs' scan, the walls' scan, the pairs' gather, the particles' pass) over their
-// scalar twins.
+// Whether this processor runs AVX-512 (F, and VL for the masked 256-bit loads of the pairs'
+// gather): the one test that chooses the hand-written kernels (the candidate pairs' scan, the
+// walls' scan, the pairs' gather, the particles' pass) over their scalar twins. Every AVX-512
+// processor since Skylake's Xeons has both.
 #include <cstddef>
 
 namespace tamp::engine {
 
 inline bool avx512_available() noexcept {
-  static const bool available = __builtin_cpu_supports("avx512f");
+  static const bool available =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
   return available;
 }
 

@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include "engine/avx512.hpp"
+#include "engine/position_radius_rows.hpp"
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design, and masked off.
@@ -30,54 +31,64 @@ void gather_pair_particles_one_by_one(const ContactStore& c, const ParticleStore
 }
 
 namespace {
-// The three components of the Vec3s at 3 * index (x, y, z) into a[q..], b[q..] and c[q..], for
-// the lanes of `lanes`.
-[[gnu::target("avx512f")]] inline void gather_vec3(const double* base, __m512i index3,
-                                                   __mmask8 lanes, double* a, double* b,
-                                                   double* c) noexcept {
-  const __m512d zero = _mm512_setzero_pd();
-  _mm512_mask_storeu_pd(a, lanes, _mm512_mask_i64gather_pd(zero, lanes, index3, base, 8));
-  _mm512_mask_storeu_pd(b, lanes, _mm512_mask_i64gather_pd(zero, lanes, index3, base + 1, 8));
-  _mm512_mask_storeu_pd(c, lanes, _mm512_mask_i64gather_pd(zero, lanes, index3, base + 2, 8));
+// The three doubles at base + 3a and at base + 3b (a particle's Vec3, or a State's first three
+// words) in the low and high halves of a vector, each by a masked load of three lanes (their
+// fourth lanes 0): no read past the three, and no gather.
+[[gnu::target("avx512f,avx512vl")]] inline __m512d two_triples(const double* base, std::size_t a,
+                                                               std::size_t b) noexcept {
+  constexpr __mmask8 kThree = 0x7;
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_maskz_loadu_pd(kThree, base + a)),
+                            _mm256_maskz_loadu_pd(kThree, base + b), 1);
+}
+
+// The triples at base + at[0] .. base + at[7] transposed into a[q..], b[q..] and c[q..] (the
+// lanes of `lanes`).
+[[gnu::target("avx512f,avx512vl")]] inline void triples(const double* base, const std::size_t* at,
+                                                        __mmask8 lanes, double* a, double* b,
+                                                        double* c) noexcept {
+  __m512d rows[4], x, y, z, unused;
+  for (std::size_t h = 0; h < 4; ++h) rows[h] = two_triples(base, at[2 * h], at[2 * h + 1]);
+  transpose_rows(rows, x, y, z, unused);
+  _mm512_mask_storeu_pd(a, lanes, x);
+  _mm512_mask_storeu_pd(b, lanes, y);
+  _mm512_mask_storeu_pd(c, lanes, z);
 }
 } // namespace
 
-// A pair (i, j) is one 64-bit lane, i in its low half, gathered at its slot; a particle's Vec3s
-// are the doubles at 3i, 3i+1 and 3i+2. Masked lanes past n read nothing.
-[[gnu::target("avx512f")]] void gather_pair_particles_by_eight(const ContactStore& c,
-                                                               const ParticleStore& p,
-                                                               const std::uint32_t* slot,
-                                                               std::size_t n, bool spring,
-                                                               PairBatch& batch) noexcept {
-  static_assert(sizeof(PairIndex) == 8 && sizeof(Vec3) == 3 * sizeof(double));
-  if (n == 0) return;
-  const auto* pairs = reinterpret_cast<const long long*>(c.pairs.data());
+// Eight pairs at a time: each end's velocity and spin (and each pair's spring) loaded whole, as
+// three lanes of a 256-bit row, and eight such rows transposed into vectors of x, y and z, as the
+// scan transposes its rows of position and radius (engine/position_radius_rows.hpp). Gathers
+// (one instruction per value and eight pairs) were the first way: on the AMD EPYC (Zen 5) host
+// of 2026-12-21 they ran slower than one pair at a time (the touching pairs 20 against 17.7 ns a
+// contact-step at 10k, 28 against 21-22 at 200k); Intel's Xeon had run them 10 % faster. Lanes
+// past n repeat lane 0's pair, and their stores are masked off.
+[[gnu::target("avx512f,avx512vl")]] void gather_pair_particles_by_eight(const ContactStore& c,
+                                                                        const ParticleStore& p,
+                                                                        const std::uint32_t* slot,
+                                                                        std::size_t n, bool spring,
+                                                                        PairBatch& batch) noexcept {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  const PairIndex* pairs = c.pairs.data();
   const double* v = &p.v.data()->x;
   const double* w = &p.omega.data()->x;
   const double* mass = p.mass.data();
   const double* state = c.state[0];
-  const __m512i words = _mm512_set1_epi64(static_cast<long long>(c.state.words()));
-  const __m512i low = _mm512_set1_epi64(0xffffffffLL);
+  const std::size_t words = c.state.words();
   for (std::size_t q = 0; q < n; q += 8) {
-    const std::size_t left = n - q;
+    const std::size_t left = n - q, count = left < 8 ? left : 8;
     const __mmask8 lanes = first_lanes(left);
-    const __m256i k = _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(lanes, slot + q));
-    const __m512i ij = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), lanes, k, pairs, 8);
-    const __m512i i = _mm512_and_epi64(ij, low);
-    const __m512i j = _mm512_srli_epi64(ij, 32);
-    const __m512d zero = _mm512_setzero_pd();
-    _mm512_mask_storeu_pd(batch.mi + q, lanes, _mm512_mask_i64gather_pd(zero, lanes, i, mass, 8));
-    _mm512_mask_storeu_pd(batch.mj + q, lanes, _mm512_mask_i64gather_pd(zero, lanes, j, mass, 8));
-    const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i, 1), i);
-    const __m512i j3 = _mm512_add_epi64(_mm512_slli_epi64(j, 1), j);
-    gather_vec3(v, i3, lanes, batch.vix + q, batch.viy + q, batch.viz + q);
-    gather_vec3(v, j3, lanes, batch.vjx + q, batch.vjy + q, batch.vjz + q);
-    gather_vec3(w, i3, lanes, batch.wix + q, batch.wiy + q, batch.wiz + q);
-    gather_vec3(w, j3, lanes, batch.wjx + q, batch.wjy + q, batch.wjz + q);
-    if (spring) { // the State of slot k starts at word k * words
-      const __m512i start = _mm512_mul_epu32(_mm512_cvtepu32_epi64(k), words);
-      gather_vec3(state, start, lanes, batch.xix + q, batch.xiy + q, batch.xiz + q);
+    std::size_t at_i[8], at_j[8], at_state[8]; // the values' offsets (3 i, 3 j, words k)
+    for (std::size_t l = 0; l < 8; ++l) {
+      const std::uint32_t k = slot[q + (l < count ? l : 0)];
+      const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+      if (l < count) batch.mi[q + l] = mass[i], batch.mj[q + l] = mass[j];
+      at_i[l] = 3 * std::size_t{i}, at_j[l] = 3 * std::size_t{j}, at_state[l] = words * k;
     }
+    triples(v, at_i, lanes, batch.vix + q, batch.viy + q, batch.viz + q);
+    triples(v, at_j, lanes, batch.vjx + q, batch.vjy + q, batch.vjz + q);
+    triples(w, at_i, lanes, batch.wix + q, batch.wiy + q, batch.wiz + q);
+    triples(w, at_j, lanes, batch.wjx + q, batch.wjy + q, batch.wjz + q);
+    if (spring) triples(state, at_state, lanes, batch.xix + q, batch.xiy + q, batch.xiz + q);
   }
   // The upper halves of the vector registers cleared before the scalar code that follows
   // (engine/integration_pass.cpp says why; tests/support/vector_state.hpp tests it).

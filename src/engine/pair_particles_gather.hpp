@@ -3,9 +3,10 @@
 // after the scan has chosen its touching pairs (engine/pair_selection.hpp): both ends' masses,
 // velocities and spins into the batch, and for Hertz-Mindlin's kernel each pair's tangential
 // spring. It is copies alone, so the same bits either way. With AVX-512 it takes eight pairs at a
-// time (a gather per value and a store per eight): one at a time it was 17 scalar loads and
-// stores per pair, 40 % of the pair stage's own code outside the kernels in a wide size
-// distribution's run. Without AVX-512, one pair at a time.
+// time (each Vec3 loaded whole, eight transposed into vectors, one store per value and eight
+// pairs): one at a time it was 17 scalar loads and stores per pair, 40 % of the pair stage's own
+// code outside the kernels in a wide size distribution's run. Without AVX-512, one pair at a
+// time.
 #include <cstddef>
 #include <cstdint>
 
