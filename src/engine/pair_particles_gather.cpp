@@ -3,7 +3,7 @@
 #include <immintrin.h>
 
 #include "engine/avx512.hpp"
-#include "engine/position_radius_rows.hpp"
+#include "engine/triple_rows.hpp"
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design, and masked off.
@@ -31,24 +31,13 @@ void gather_pair_particles_one_by_one(const ContactStore& c, const ParticleStore
 }
 
 namespace {
-// The three doubles at base + 3a and at base + 3b (a particle's Vec3, or a State's first three
-// words) in the low and high halves of a vector, each by a masked load of three lanes (their
-// fourth lanes 0): no read past the three, and no gather.
-[[gnu::target("avx512f,avx512vl")]] inline __m512d two_triples(const double* base, std::size_t a,
-                                                               std::size_t b) noexcept {
-  constexpr __mmask8 kThree = 0x7;
-  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_maskz_loadu_pd(kThree, base + a)),
-                            _mm256_maskz_loadu_pd(kThree, base + b), 1);
-}
-
-// The triples at base + at[0] .. base + at[7] transposed into a[q..], b[q..] and c[q..] (the
-// lanes of `lanes`).
+// The triples at base + at[0] .. base + at[7] (engine/triple_rows.hpp) into a[q..], b[q..] and
+// c[q..], for the lanes of `lanes`.
 [[gnu::target("avx512f,avx512vl")]] inline void triples(const double* base, const std::size_t* at,
                                                         __mmask8 lanes, double* a, double* b,
                                                         double* c) noexcept {
-  __m512d rows[4], x, y, z, unused;
-  for (std::size_t h = 0; h < 4; ++h) rows[h] = two_triples(base, at[2 * h], at[2 * h + 1]);
-  transpose_rows(rows, x, y, z, unused);
+  __m512d x, y, z;
+  load_triples(base, at, x, y, z);
   _mm512_mask_storeu_pd(a, lanes, x);
   _mm512_mask_storeu_pd(b, lanes, y);
   _mm512_mask_storeu_pd(c, lanes, z);
@@ -61,7 +50,8 @@ namespace {
 // (one instruction per value and eight pairs) were the first way: on the AMD EPYC (Zen 5) host
 // of 2026-12-21 they ran slower than one pair at a time (the touching pairs 20 against 17.7 ns a
 // contact-step at 10k, 28 against 21-22 at 200k); Intel's Xeon had run them 10 % faster. Lanes
-// past n repeat lane 0's pair, and their stores are masked off.
+// past n repeat lane 0's pair, and their stores are masked off. (Loading only the lanes below n,
+// by a mask per row, cost the touching pairs 10 % at 10k.)
 [[gnu::target("avx512f,avx512vl")]] void gather_pair_particles_by_eight(const ContactStore& c,
                                                                         const ParticleStore& p,
                                                                         const std::uint32_t* slot,

@@ -7,6 +7,7 @@
 #include "engine/avx512.hpp"
 #include "engine/contact_geometry.hpp"
 #include "engine/position_radius_rows.hpp"
+#include "engine/triple_rows.hpp"
 
 // GCC 12 warns that the AVX-512 intrinsics' own "undefined" source operands (avx512fintrin.h)
 // may be used uninitialised: they are by design, and masked off.
@@ -57,7 +58,7 @@ namespace {
 
 // Eight entries per step, each lane one entry. Every operation is wall_gap()'s or sphere_wall()'s,
 // in their order (no fused multiply-adds: -ffp-contract=off; negation as a sign flip).
-[[gnu::target("avx512f")]] void
+[[gnu::target("avx512f,avx512vl")]] void
 select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const ParticleStore& p,
                               const double* rows, const Vec3& v_wall, bool holds_apart,
                               std::size_t begin, std::size_t end, PairBatch& b,
@@ -85,10 +86,9 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
   for (std::size_t k = begin; k < end; k += 8) {
     const std::size_t left = end - k;
     const __mmask8 lanes = first_lanes(left);
-    // (The eight indices through a 16-lane load: a 256-bit masked load would need AVX512VL.)
+    // (The eight indices through a 16-lane load.)
     const __m512i i = _mm512_cvtepu32_epi64(_mm512_castsi512_si256(
         _mm512_maskz_loadu_epi32(static_cast<__mmask16>(lanes), particle + k)));
-    const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i, 1), i);
     // The eight particles' rows of position and radius (masked lanes: particle 0's).
     alignas(64) std::uint64_t slots[8];
     _mm512_store_si512(slots, i);
@@ -149,14 +149,21 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
       std::size_t q = n;
       for (unsigned m = now; m != 0; m &= m - 1, ++q) out.held[q] = (held >> __builtin_ctz(m)) & 1u;
     }
-    const __m512d vx = _mm512_mask_i64gather_pd(zero, now, i3, vs, 8);
-    const __m512d vy = _mm512_mask_i64gather_pd(zero, now, i3, vs + 1, 8);
-    const __m512d vz = _mm512_mask_i64gather_pd(zero, now, i3, vs + 2, 8);
-    const __m512d wx = _mm512_mask_i64gather_pd(zero, now, i3, ws, 8);
-    const __m512d wy = _mm512_mask_i64gather_pd(zero, now, i3, ws + 1, 8);
-    const __m512d wz = _mm512_mask_i64gather_pd(zero, now, i3, ws + 2, 8);
-    const __m512d mass = _mm512_mask_i64gather_pd(zero, now, i, p.mass.data(), 8);
-    const __m512d inertia = _mm512_mask_i64gather_pd(zero, now, i, p.inertia.data(), 8);
+    // The contacts' velocities and spins, each loaded whole (engine/triple_rows.hpp: gathers
+    // ran slower on the AMD host), and their masses and moments of inertia.
+    // The eight lanes are loaded (a lane past `left` holds particle 0), and only the contacts'
+    // values are kept.
+    std::size_t at[8];
+    alignas(64) double masses[8] = {}, inertias[8] = {};
+    for (std::size_t l = 0; l < 8; ++l) at[l] = 3 * std::size_t{slots[l]};
+    for (unsigned m = now; m != 0; m &= m - 1) {
+      const auto l = static_cast<std::size_t>(__builtin_ctz(m));
+      masses[l] = p.mass[slots[l]], inertias[l] = p.inertia[slots[l]];
+    }
+    __m512d vx, vy, vz, wx, wy, wz;
+    load_triples(vs, at, vx, vy, vz);
+    load_triples(ws, at, wx, wy, wz);
+    const __m512d mass = _mm512_load_pd(masses), inertia = _mm512_load_pd(inertias);
     // sphere_wall(): the arm, the relative velocity at the contact point, its parts.
     const __m512d arm = _mm512_sub_pd(r, _mm512_mul_pd(half, overlap));
     const __m512d ax = _mm512_mul_pd(arm, nx), ay = _mm512_mul_pd(arm, ny);
