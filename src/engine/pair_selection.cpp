@@ -20,6 +20,9 @@ namespace {
 // How far ahead the positions are fetched: one batch of candidates, about the time the batch
 // ahead of them takes (a few hundred nanoseconds, more than a fetch from memory).
 constexpr std::size_t kLookahead = PairBatch::kCapacity;
+// The States', two batches ahead: the scan of a batch and its gather, which read them, are a
+// batch's candidates apart (64 candidates and 256 gave the gather's wait less back).
+constexpr std::size_t kStateLookahead = 2 * PairBatch::kCapacity;
 
 template <class T> void prefetch(const T* address) noexcept {
   __builtin_prefetch(address, 0, 3);
@@ -84,16 +87,25 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
 // steps.)
 namespace {
 template <bool kPrefetching>
-[[gnu::target("avx512f")]] std::size_t by_eight(const ContactStore& c, const ParticleStore& p,
-                                                const double* rows, std::size_t begin,
-                                                std::size_t end, bool holds_apart, PairBatch& batch,
-                                                std::uint32_t* slot, PairSelection& out) noexcept {
+[[gnu::target("avx512f")]] std::size_t
+by_eight(const ContactStore& c, const ParticleStore& p, const double* rows, std::size_t begin,
+         std::size_t end, bool holds_apart, bool prefetch_states, PairBatch& batch,
+         std::uint32_t* slot, PairSelection& out) noexcept {
   static_assert(sizeof(PairIndex) == 8);
   const PairIndex* pairs = c.pairs.data();
   const std::size_t ahead_end = c.size() > kLookahead ? c.size() - kLookahead : 0;
   const __m512i lane_index = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
   std::size_t n = out.touching, opened = 0, k = begin;
+  // The candidates' States (the gather reads a touching pair's spring, the store writes it):
+  // `words` cache lines per eight candidates.
+  const std::size_t words = c.state.words();
+  const std::size_t state_ahead_end =
+      prefetch_states && c.size() > kStateLookahead ? c.size() - kStateLookahead : 0;
   for (; k < end && has_room_for_eight(n, opened); k += 8) {
+    if (k < state_ahead_end) {
+      const auto* ahead = reinterpret_cast<const char*>(c.state[k + kStateLookahead]);
+      for (std::size_t w = 0; w < words; ++w) prefetch(ahead + 64 * w);
+    }
     if constexpr (kPrefetching)
       for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
         prefetch(rows + PositionRadiusRows::kWidth * pairs[a + kLookahead].j);
@@ -151,10 +163,13 @@ template <bool kPrefetching>
 
 [[gnu::target("avx512f")]] std::size_t
 select_touching_by_eight(const ContactStore& c, const ParticleStore& p, const double* rows,
-                         std::size_t begin, std::size_t end, bool holds_apart, bool prefetching,
-                         PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
-  return prefetching ? by_eight<true>(c, p, rows, begin, end, holds_apart, batch, slot, out)
-                     : by_eight<false>(c, p, rows, begin, end, holds_apart, batch, slot, out);
+                         std::size_t begin, std::size_t end, bool holds_apart,
+                         ScanPrefetches prefetches, PairBatch& batch, std::uint32_t* slot,
+                         PairSelection& out) noexcept {
+  return prefetches.particles ? by_eight<true>(c, p, rows, begin, end, holds_apart,
+                                               prefetches.states, batch, slot, out)
+                              : by_eight<false>(c, p, rows, begin, end, holds_apart,
+                                                prefetches.states, batch, slot, out);
 }
 
 bool prefetch_pays(std::size_t n) noexcept {
@@ -167,13 +182,23 @@ bool prefetch_pays(std::size_t n) noexcept {
   return n * kBytesPerParticle > l3_bytes;
 }
 
+bool states_prefetch_pay(std::size_t bytes) noexcept {
+  static const std::size_t l2_bytes = [] {
+    const long reported = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return reported > 0 ? static_cast<std::size_t>(reported) : std::size_t{1} << 20;
+  }();
+  return bytes > l2_bytes;
+}
+
 std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,
                             std::size_t begin, std::size_t end, bool holds_apart,
                             const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
                             PairSelection& out) noexcept {
   if (!periodic.on() && avx512_available())
-    return select_touching_by_eight(c, p, rows, begin, end, holds_apart, prefetch_pays(p.size()),
-                                    batch, slot, out);
+    return select_touching_by_eight(
+        c, p, rows, begin, end, holds_apart,
+        {prefetch_pays(p.size()), states_prefetch_pay(c.size() * c.state.words() * sizeof(double))},
+        batch, slot, out);
   return select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
 }
 

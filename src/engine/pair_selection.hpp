@@ -60,14 +60,30 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
                                        std::size_t begin, std::size_t end, bool holds_apart,
                                        const PeriodicXY& periodic, PairBatch& batch,
                                        std::uint32_t* slot, PairSelection& out) noexcept;
+// What the scan eight at a time prefetches for the steps that follow it.
+struct ScanPrefetches {
+  // The rows of the candidates a batch ahead, and the touching pairs' second particles' data
+  // (prefetch_pays()).
+  bool particles = false;
+  // The States of the candidates two batches ahead (states_prefetch_pay()).
+  bool states = false;
+};
 std::size_t select_touching_by_eight(const ContactStore& c, const ParticleStore& p,
                                      const double* rows, std::size_t begin, std::size_t end,
-                                     bool holds_apart, bool prefetching, PairBatch& batch,
+                                     bool holds_apart, ScanPrefetches prefetches, PairBatch& batch,
                                      std::uint32_t* slot, PairSelection& out) noexcept;
 
 // Whether a bed of n particles is one to prefetch for: their data the pair stage reads and writes
 // (position, velocity, spin, mass, force, torque and the row of position and radius: 160 bytes
 // each) exceed the L3 cache (as the system reports it; 8 MiB where it does not).
 bool prefetch_pays(std::size_t n) noexcept;
+
+// Whether the candidates' States, `bytes` of them, are to be prefetched: they exceed a core's L2
+// cache (as the system reports it; 1 MiB where it does not). They are read once a step, in order
+// but with gaps (only the touching pairs'), and at 200k particles (18 MB of them) the gather
+// waited on them: 42 % of its time, on the AMD EPYC host of 2026-12-21. Prefetched there, the
+// touching pairs went from 21.7 to 18.5-19.4 ns a contact-step; in a bed whose States fit the L2
+// cache (die_psd.toml, 0.4 MB) the prefetches cost its run 2.5 %.
+bool states_prefetch_pay(std::size_t bytes) noexcept;
 
 } // namespace tamp::engine

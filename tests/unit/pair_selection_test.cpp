@@ -77,9 +77,10 @@ TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
           std::uint32_t sa[PairBatch::kCapacity], sb[PairBatch::kCapacity];
           PairSelection a, b;
           select_touching_one_by_one(s.c, s.p, begin, begin + length, holds_apart, none, ba, sa, a);
-          // (with the prefetches in every other block: they change nothing)
+          // (with each of the prefetches in every other block: they change nothing)
+          const ScanPrefetches prefetches{begin % 2 == 0, begin % 4 < 2};
           select_touching_by_eight(s.c, s.p, s.rows.data(), begin, begin + length, holds_apart,
-                                   begin % 2 == 0, bb, sb, b);
+                                   prefetches, bb, sb, b);
           EXPECT_TRUE(upper_vector_state_clean());
           expect_same(a, ba, sa, b, bb, sb);
           selected += a.touching, opened += a.opened;
@@ -104,7 +105,8 @@ TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
     auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                     PairSelection& out) {
       if (eight)
-        select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, true, b, slot, out);
+        select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, {true, true}, b, slot,
+                                 out);
       else
         select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
     };
@@ -145,8 +147,8 @@ TEST(PairSelection, AScanFillsTheBatchAndStopsWhereItIsFull) {
       const Scene s = scene(seed);
       auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                       PairSelection& out) {
-        return eight ? select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, false,
-                                                b, slot, out)
+        return eight ? select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, {}, b,
+                                                slot, out)
                      : select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
       };
       std::vector<std::uint32_t> touching_one_by_one, opened_one_by_one;
@@ -200,8 +202,7 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
       std::uint32_t slot[PairBatch::kCapacity];
       PairSelection out;
       if (eight)
-        select_touching_by_eight(s.c, s.p, s.rows.data(), k, k + 1, holds_apart, false, b, slot,
-                                 out);
+        select_touching_by_eight(s.c, s.p, s.rows.data(), k, k + 1, holds_apart, {}, b, slot, out);
       else
         select_touching_one_by_one(s.c, s.p, k, k + 1, holds_apart, none, b, slot, out);
       EXPECT_EQ(out.touching, holds_apart ? 1u : 0u);
@@ -216,6 +217,13 @@ TEST(PairSelection, PrefetchesOnlyForABedBeyondTheL3Cache) {
   EXPECT_FALSE(prefetch_pays(1000));
   EXPECT_TRUE(prefetch_pays(10'000'000));
   EXPECT_FALSE(prefetch_pays(0));
+}
+
+TEST(PairSelection, PrefetchesTheStatesOnlyBeyondTheL2Cache) {
+  // No core's L2 cache holds 1 GB of States; every one holds 10 kB.
+  EXPECT_FALSE(states_prefetch_pay(10'000));
+  EXPECT_TRUE(states_prefetch_pay(std::size_t{1} << 30));
+  EXPECT_FALSE(states_prefetch_pay(0));
 }
 
 } // namespace tamp_tests::unit_pair_selection_test
