@@ -97,7 +97,8 @@ by_eight(const ContactStore& c, const ParticleStore& p, const double* rows, std:
   const __m512i lane_index = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
   std::size_t n = out.touching, opened = 0, k = begin;
   // The candidates' States (the gather reads a touching pair's spring, the store writes it):
-  // `words` cache lines per eight candidates.
+  // `words` cache lines per eight candidates; and the candidates themselves, a line per eight
+  // (the scan's loads of them were its longest wait at 200k once the States were prefetched).
   const std::size_t words = c.state.words();
   const std::size_t state_ahead_end =
       prefetch_states && c.size() > kStateLookahead ? c.size() - kStateLookahead : 0;
@@ -105,6 +106,7 @@ by_eight(const ContactStore& c, const ParticleStore& p, const double* rows, std:
     if (k < state_ahead_end) {
       const auto* ahead = reinterpret_cast<const char*>(c.state[k + kStateLookahead]);
       for (std::size_t w = 0; w < words; ++w) prefetch(ahead + 64 * w);
+      prefetch(pairs + k + kStateLookahead);
     }
     if constexpr (kPrefetching)
       for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)

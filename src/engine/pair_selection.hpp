@@ -65,7 +65,7 @@ struct ScanPrefetches {
   // The rows of the candidates a batch ahead, and the touching pairs' second particles' data
   // (prefetch_pays()).
   bool particles = false;
-  // The States of the candidates two batches ahead (states_prefetch_pay()).
+  // The States and the pairs of the candidates two batches ahead (states_prefetch_pay()).
   bool states = false;
 };
 std::size_t select_touching_by_eight(const ContactStore& c, const ParticleStore& p,
@@ -83,7 +83,8 @@ bool prefetch_pays(std::size_t n) noexcept;
 // but with gaps (only the touching pairs'), and at 200k particles (18 MB of them) the gather
 // waited on them: 42 % of its time, on the AMD EPYC host of 2026-12-21. Prefetched there, the
 // touching pairs went from 21.7 to 18.5-19.4 ns a contact-step; in a bed whose States fit the L2
-// cache (die_psd.toml, 0.4 MB) the prefetches cost its run 2.5 %.
+// cache (die_psd.toml, 0.4 MB) the prefetches cost its run 2.5 %. The candidate list is
+// prefetched with them (the scan 2.41 / 2.45 -> 2.00 / 2.07 s over 1,000 steps at 200k).
 bool states_prefetch_pay(std::size_t bytes) noexcept;
 
 } // namespace tamp::engine
