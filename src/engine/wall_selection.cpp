@@ -150,9 +150,8 @@ select_wall_touching_by_eight(const Wall& wall, const WallContacts& wc, const Pa
       for (unsigned m = now; m != 0; m &= m - 1, ++q) out.held[q] = (held >> __builtin_ctz(m)) & 1u;
     }
     // The contacts' velocities and spins, each loaded whole (engine/triple_rows.hpp: gathers
-    // ran slower on the AMD host), and their masses and moments of inertia.
-    // The eight lanes are loaded (a lane past `left` holds particle 0), and only the contacts'
-    // values are kept.
+    // ran slower on the AMD host) for all eight lanes (a lane past `left` holds particle 0) and
+    // kept for the contacts' alone, as are their masses and moments of inertia.
     std::size_t at[8];
     alignas(64) double masses[8] = {}, inertias[8] = {};
     for (std::size_t l = 0; l < 8; ++l) at[l] = 3 * std::size_t{slots[l]};
