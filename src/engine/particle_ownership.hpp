@@ -26,8 +26,7 @@ class ParticleOwnership {
 public:
   // Thread t of `threads` owns the particles from the first particle i of its first pair on
   // (pairs[first_batch[t] * batch_size].i, the pairs being in increasing i), rounded down to a
-  // multiple of eight (the particles' pass takes eight at a time; eight particles' vectors are
-  // three whole cache lines).
+  // multiple of eight, as the equal split of of() and the particles' pass take whole eights.
   template <class Pairs>
   void split_like_pairs(const Pairs& pairs, const std::vector<std::size_t>& first_batch,
                         std::size_t batch_size, std::size_t n_particles) {
