@@ -17,25 +17,39 @@
 namespace tamp::engine {
 
 namespace {
-// How far ahead the positions are fetched: one batch of candidates, about the time the batch
-// ahead of them takes (a few hundred nanoseconds, more than a fetch from memory).
+// How far ahead the sweep looks for the farthest second particle: one batch of candidates (a
+// batch's scan, gather and kernel take a few hundred nanoseconds, more than a fetch from
+// memory); their pairs were prefetched with the States two batches ahead, so reading them here
+// does not wait.
 constexpr std::size_t kLookahead = PairBatch::kCapacity;
 // The States', two batches ahead: the scan of a batch and its gather, which read them, are a
 // batch's candidates apart (64 candidates and 256 gave the gather's wait less back).
 constexpr std::size_t kStateLookahead = 2 * PairBatch::kCapacity;
+// The sweep runs this many particles past that second particle (16 to 1,024 gave the same
+// within the noise at 200k).
+constexpr std::size_t kSweepMargin = 64;
 
 template <class T> void prefetch(const T* address) noexcept {
   __builtin_prefetch(address, 0, 3);
 }
 
-// What the batch reads of a touching pair's second particle, and the force and torque it adds
-// to (its first particle's data comes in order, which the hardware prefetcher follows).
-void prefetch_second(const ParticleStore& p, std::uint32_t j) noexcept {
-  prefetch(p.v.data() + j);
-  prefetch(p.omega.data() + j);
-  prefetch(p.mass.data() + j);
-  prefetch(p.force.data() + j);
-  prefetch(p.torque.data() + j);
+// The lines of particles sweep.next .. `to` (eight at a time, none past the last whole eight) of
+// each array the batches read and write: rows of position and radius, velocities, spins, masses,
+// forces and torques.
+void sweep_to(const ParticleStore& p, const double* rows, std::size_t to,
+              ParticleSweep& sweep) noexcept {
+  const std::size_t last_eight = p.size() & ~std::size_t{7};
+  sweep.reach = std::min(std::max(sweep.reach, to), last_eight);
+  for (; sweep.next < sweep.reach; sweep.next += 8) {
+    const std::size_t i = sweep.next;
+    const auto* row = reinterpret_cast<const char*>(rows + PositionRadiusRows::kWidth * i);
+    for (std::size_t line = 0; line < 4; ++line) prefetch(row + 64 * line); // 8 x 32 bytes
+    for (const Vec3* a : {p.v.data(), p.omega.data(), p.force.data(), p.torque.data()}) {
+      const auto* first = reinterpret_cast<const char*>(a + i);
+      for (std::size_t line = 0; line < 3; ++line) prefetch(first + 64 * line); // 8 x 24 bytes
+    }
+    prefetch(p.mass.data() + i); // (its next line is the next eight's)
+  }
 }
 
 // (Two copies of the loop: a run-time test of cohesion in it cost 8 %.) Without prefetches: in
@@ -86,11 +100,11 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
 // scan without them kept half their cost, 0.97 s against 0.91 over the tabulated law's 5,000
 // steps.)
 namespace {
-template <bool kPrefetching>
+template <bool kSweeping>
 [[gnu::target("avx512f")]] std::size_t
 by_eight(const ContactStore& c, const ParticleStore& p, const double* rows, std::size_t begin,
-         std::size_t end, bool holds_apart, bool prefetch_states, PairBatch& batch,
-         std::uint32_t* slot, PairSelection& out) noexcept {
+         std::size_t end, bool holds_apart, bool prefetch_states, ParticleSweep* sweep,
+         PairBatch& batch, std::uint32_t* slot, PairSelection& out) noexcept {
   static_assert(sizeof(PairIndex) == 8);
   const PairIndex* pairs = c.pairs.data();
   const std::size_t ahead_end = c.size() > kLookahead ? c.size() - kLookahead : 0;
@@ -108,9 +122,8 @@ by_eight(const ContactStore& c, const ParticleStore& p, const double* rows, std:
       for (std::size_t w = 0; w < words; ++w) prefetch(ahead + 64 * w);
       prefetch(pairs + k + kStateLookahead);
     }
-    if constexpr (kPrefetching)
-      for (std::size_t a = k; a < k + 8 && a < ahead_end; ++a)
-        prefetch(rows + PositionRadiusRows::kWidth * pairs[a + kLookahead].j);
+    if constexpr (kSweeping)
+      if (k < ahead_end) sweep_to(p, rows, pairs[k + kLookahead].j + kSweepMargin, *sweep);
     const std::size_t left = end - k;
     const __mmask8 lanes = first_lanes(left);
     // The eight pairs' rows, two to a vector (masked lanes: particle 0's), transposed.
@@ -149,9 +162,6 @@ by_eight(const ContactStore& c, const ParticleStore& p, const double* rows, std:
     // mispredicted its exit about once per eight candidates.
     const __m512i ks = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(k)), lane_index);
     _mm512_mask_storeu_epi32(slot + n, first, _mm512_maskz_compress_epi32(now, ks));
-    if constexpr (kPrefetching)
-      for (unsigned m = now; m != 0; m &= m - 1)
-        prefetch_second(p, pairs[k + static_cast<std::size_t>(__builtin_ctz(m))].j);
     n += static_cast<std::size_t>(count);
     for (unsigned m = was & ~static_cast<unsigned>(now) & 0xffu; m != 0; m &= m - 1)
       out.opened_slot[opened++] =
@@ -168,20 +178,28 @@ select_touching_by_eight(const ContactStore& c, const ParticleStore& p, const do
                          std::size_t begin, std::size_t end, bool holds_apart,
                          ScanPrefetches prefetches, PairBatch& batch, std::uint32_t* slot,
                          PairSelection& out) noexcept {
-  return prefetches.particles ? by_eight<true>(c, p, rows, begin, end, holds_apart,
-                                               prefetches.states, batch, slot, out)
-                              : by_eight<false>(c, p, rows, begin, end, holds_apart,
-                                                prefetches.states, batch, slot, out);
+  return prefetches.particles != nullptr
+             ? by_eight<true>(c, p, rows, begin, end, holds_apart, prefetches.states,
+                              prefetches.particles, batch, slot, out)
+             : by_eight<false>(c, p, rows, begin, end, holds_apart, prefetches.states, nullptr,
+                               batch, slot, out);
 }
 
-bool prefetch_pays(std::size_t n) noexcept {
+std::size_t step_bytes(const ContactStore& c, const ParticleStore& p) noexcept {
+  // A particle's x, v, omega, force and torque, its radius, mass and two kicks, its position at
+  // the last build and its row of position and radius; a candidate's pair, flag and State.
+  constexpr std::size_t kPerParticle = 6 * sizeof(Vec3) + 4 * sizeof(double) + 4 * sizeof(double);
+  const std::size_t per_candidate = sizeof(PairIndex) + 1 + c.state.words() * sizeof(double);
+  return p.size() * kPerParticle + c.size() * per_candidate;
+}
+
+bool particle_sweep_pays(std::size_t bytes) noexcept {
   static const std::size_t l3_bytes = [] {
     const long reported = sysconf(_SC_LEVEL3_CACHE_SIZE);
-    return reported > 0 ? static_cast<std::size_t>(reported) : std::size_t{8} << 20;
+    return reported > 0 ? std::min(static_cast<std::size_t>(reported), kCoreL3Limit)
+                        : std::size_t{8} << 20;
   }();
-  // x, v, omega, force and torque, the mass, and the row of position and radius: 160 bytes.
-  constexpr std::size_t kBytesPerParticle = 5 * sizeof(Vec3) + sizeof(double) + 4 * sizeof(double);
-  return n * kBytesPerParticle > l3_bytes;
+  return bytes > l3_bytes;
 }
 
 bool states_prefetch_pay(std::size_t bytes) noexcept {
@@ -194,12 +212,13 @@ bool states_prefetch_pay(std::size_t bytes) noexcept {
 
 std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,
                             std::size_t begin, std::size_t end, bool holds_apart,
-                            const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
-                            PairSelection& out) noexcept {
+                            const PeriodicXY& periodic, ParticleSweep& sweep, PairBatch& batch,
+                            std::uint32_t* slot, PairSelection& out) noexcept {
   if (!periodic.on() && avx512_available())
     return select_touching_by_eight(
         c, p, rows, begin, end, holds_apart,
-        {prefetch_pays(p.size()), states_prefetch_pay(c.size() * c.state.words() * sizeof(double))},
+        {particle_sweep_pays(step_bytes(c, p)) ? &sweep : nullptr,
+         states_prefetch_pay(c.size() * c.state.words() * sizeof(double))},
         batch, slot, out);
   return select_touching_one_by_one(c, p, begin, end, holds_apart, periodic, batch, slot, out);
 }

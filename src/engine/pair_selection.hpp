@@ -5,17 +5,10 @@
 // open. With AVX-512 it takes eight candidates at a time (loads of the ends' rows of position
 // and radius, a transpose, a compare, a compress), with
 // the same operations in the same order, so the same selection and the same bits. In a bed whose
-// particles' data outgrow the last-level cache it prefetches what comes next: the rows of the
-// candidates one batch ahead, and the velocities, spins, masses, forces and torques of each
-// touching pair's second particle, which the batch reads and writes next. Measured:
-// - the AMD host of 2026-12-17 (the positions gathered then): 200k -10 % of its run, 50k on two
-//   threads -5 to -15 %, with the rule "beyond the L2 cache";
-// - the Intel host of 2026-12-21 (2 MiB of L2, 300 MiB of L3): they cost the 10k bed's scan 13 %
-//   and the tabulated law's whole run 2-3 %, and gained nothing at 50k or 200k within the noise;
-// - the AMD host of 2026-12-21 evening (Zen 5, 1 MiB of L2; the rows): they cost the 10k
-//   benchmark 5 % and the 50k one 4-7 % on one thread and on two.
-// So the rule is now the last-level cache (as the system reports it: 8 MiB where it does not).
-// Without AVX-512, and in a periodic box, it is the loop it was, one candidate at a time.
+// data outgrow the caches it prefetches what the batches read next: the candidates' States and
+// pairs two batches ahead, and (ParticleSweep) the particles' data in index order, ahead of the
+// farthest second particle of the candidates a batch ahead. Without AVX-512, and in a periodic
+// box, it is the loop it was, one candidate at a time.
 #include <cstddef>
 #include <cstdint>
 
@@ -37,6 +30,26 @@ constexpr bool has_room_for_eight(std::size_t touching, std::size_t opened) noex
   return touching + 8 <= PairBatch::kCapacity && opened + 8 <= PairBatch::kCapacity;
 }
 
+// The prefetches of the particles' data ahead of a thread's scans, across its batches: rows of
+// position and radius, velocities, spins, masses, forces and torques, each line once, in index
+// order. The candidates are in order of their first particle, so a batch's first ends come in
+// order; its second ends are up to a layer of the bed further on (the particles are ordered by
+// cells, z slowest), where the data first read in a step come from memory (in a bed larger than
+// the L3 cache), at points the hardware prefetcher does not follow. The sweep runs ahead of the
+// farthest second end of the candidates a batch ahead. It replaced the prefetches of each
+// touching pair's second particle (five a pair, against about two a particle) and of the rows a
+// batch ahead: 200k particles, one thread, on the AMD EPYC host of 2026-12-22, the touching pairs
+// 19.0 -> 17.2 ns a contact-step, the whole run +8 % (docs/performance.md).
+struct ParticleSweep {
+  std::size_t next = 0;  // the first particle not yet prefetched (whole eights)
+  std::size_t reach = 0; // how far the sweep is to go
+  // A sweep that starts at the first particle of a thread's first candidate.
+  static ParticleSweep from(std::size_t first) noexcept {
+    const std::size_t eight = first & ~std::size_t{7};
+    return {eight, eight};
+  }
+};
+
 // Candidates from begin towards end of c, eight at a time from begin while has_room_for_eight()
 // (so the whole of a range of up to kCapacity - out.touching candidates); returns where the scan
 // stopped: end, or the first candidate it did not take. A candidate touches where
@@ -48,11 +61,12 @@ constexpr bool has_room_for_eight(std::size_t touching, std::size_t opened) noex
 // One call fills a batch: the pair stage scanned a sparse bed in calls of 16 candidates (so as
 // not to overflow the batch), and those calls' own cost was a fifth of the scan there.
 // `rows`: the particles' PositionRadiusRows (engine/position_radius_rows.hpp), as p holds them
-// now; read eight at a time only (it may be null where avx512_available() is not).
+// now; read eight at a time only (it may be null where avx512_available() is not). `sweep`: the
+// thread's ParticleSweep of this evaluation, used where particle_sweep_pays().
 std::size_t select_touching(const ContactStore& c, const ParticleStore& p, const double* rows,
                             std::size_t begin, std::size_t end, bool holds_apart,
-                            const PeriodicXY& periodic, PairBatch& batch, std::uint32_t* slot,
-                            PairSelection& out) noexcept;
+                            const PeriodicXY& periodic, ParticleSweep& sweep, PairBatch& batch,
+                            std::uint32_t* slot, PairSelection& out) noexcept;
 
 // The two ways of it, for the tests: one candidate at a time (any box), and eight at a time (no
 // periodic box; only where avx512_available(), engine/avx512.hpp).
@@ -62,9 +76,8 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
                                        std::uint32_t* slot, PairSelection& out) noexcept;
 // What the scan eight at a time prefetches for the steps that follow it.
 struct ScanPrefetches {
-  // The rows of the candidates a batch ahead, and the touching pairs' second particles' data
-  // (prefetch_pays()).
-  bool particles = false;
+  // The particles' data, by this sweep (null: none; particle_sweep_pays()).
+  ParticleSweep* particles = nullptr;
   // The States and the pairs of the candidates two batches ahead (states_prefetch_pay()).
   bool states = false;
 };
@@ -73,10 +86,20 @@ std::size_t select_touching_by_eight(const ContactStore& c, const ParticleStore&
                                      bool holds_apart, ScanPrefetches prefetches, PairBatch& batch,
                                      std::uint32_t* slot, PairSelection& out) noexcept;
 
-// Whether a bed of n particles is one to prefetch for: their data the pair stage reads and writes
-// (position, velocity, spin, mass, force, torque and the row of position and radius: 160 bytes
-// each) exceed the L3 cache (as the system reports it; 8 MiB where it does not).
-bool prefetch_pays(std::size_t n) noexcept;
+// The bytes a step reads and writes of the particles (their positions, velocities, spins,
+// forces, torques, radii, masses, kicks, positions at the last build and rows: 208 each) and of
+// the candidates (the pair, its flag and its State).
+std::size_t step_bytes(const ContactStore& c, const ParticleStore& p) noexcept;
+
+// The L3 cache one core reaches, at most: sysconf reports the socket's whole L3 on AMD's EPYC
+// (512 MiB on the host of 2026-12-22), where a core reaches its CCD's 32 MiB.
+constexpr std::size_t kCoreL3Limit = std::size_t{32} << 20;
+
+// Whether the particles' data are to be swept (ParticleSweep): a step's `bytes` (step_bytes())
+// exceed the L3 cache (as the system reports it, at most kCoreL3Limit; 8 MiB where it does not
+// say). At 200k particles (66 MB) the sweep gained 8 % on one thread; at 50k (17 MB) it cost
+// 1 % (the AMD EPYC host of 2026-12-22).
+bool particle_sweep_pays(std::size_t bytes) noexcept;
 
 // Whether the candidates' States, `bytes` of them, are to be prefetched: they exceed a core's L2
 // cache (as the system reports it; 1 MiB where it does not). They are read once a step, in order

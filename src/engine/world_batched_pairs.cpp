@@ -273,13 +273,15 @@ void World::compute_pair_forces_batched(const bool forces_preset, const bool wit
     // Each batch takes the touching pairs of as many candidates as fill it (engine/
     // pair_selection.hpp). The pairs are evaluated and added in candidate order whatever the
     // batches: the same bits.
+    const std::size_t range_begin = std::min(np, first_batch * PairBatch::kCapacity);
     const std::size_t range_end = std::min(np, end_batch * PairBatch::kCapacity);
-    for (std::size_t next = first_batch * PairBatch::kCapacity; next < range_end;) {
+    ParticleSweep sweep = ParticleSweep::from(range_begin < np ? c.pairs[range_begin].i : 0);
+    for (std::size_t next = range_begin; next < range_end;) {
       PairSelection selected;
       const std::uint64_t scan_start = clock ? stage_ticks() : 0;
       // Which pairs touch; pairs that have just come apart are opened, their slots zeroed.
       next = select_touching(c, p, position_radius_.data(), next, range_end, cohesive,
-                             settings_.periodic, batch, slot, selected);
+                             settings_.periodic, sweep, batch, slot, selected);
       for (std::size_t o = 0; o < selected.opened; ++o) {
         const std::uint32_t k = selected.opened_slot[o];
         c.touching[k] = 0;

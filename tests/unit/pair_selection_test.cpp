@@ -78,7 +78,8 @@ TEST(PairSelection, EightAtATimeSelectsWhatOneAtATimeDoes) {
           PairSelection a, b;
           select_touching_one_by_one(s.c, s.p, begin, begin + length, holds_apart, none, ba, sa, a);
           // (with each of the prefetches in every other block: they change nothing)
-          const ScanPrefetches prefetches{begin % 2 == 0, begin % 4 < 2};
+          ParticleSweep sweep = ParticleSweep::from(s.c.pairs[begin].i);
+          const ScanPrefetches prefetches{begin % 2 == 0 ? &sweep : nullptr, begin % 4 < 2};
           select_touching_by_eight(s.c, s.p, s.rows.data(), begin, begin + length, holds_apart,
                                    prefetches, bb, sb, b);
           EXPECT_TRUE(upper_vector_state_clean());
@@ -102,11 +103,12 @@ TEST(PairSelection, ScansInPiecesAppendToOneBatch) {
   std::size_t appended = 0, opened_pairs = 0;
   for (const bool eight : {false, true}) {
     if (eight && !avx512_available()) continue;
+    ParticleSweep sweep;
     auto scan = [&](std::size_t begin, std::size_t end, PairBatch& b, std::uint32_t* slot,
                     PairSelection& out) {
       if (eight)
-        select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, {true, true}, b, slot,
-                                 out);
+        select_touching_by_eight(s.c, s.p, s.rows.data(), begin, end, false, {&sweep, true}, b,
+                                 slot, out);
       else
         select_touching_one_by_one(s.c, s.p, begin, end, false, none, b, slot, out);
     };
@@ -211,12 +213,63 @@ TEST(PairSelection, ACohesivePairHeldApartStaysSelected) {
   }
 }
 
-TEST(PairSelection, PrefetchesOnlyForABedBeyondTheL3Cache) {
-  // 160 bytes a particle: a bed of a thousand fits any L3 cache of this century, 10 million
-  // (1.6 GB) none.
-  EXPECT_FALSE(prefetch_pays(1000));
-  EXPECT_TRUE(prefetch_pays(10'000'000));
-  EXPECT_FALSE(prefetch_pays(0));
+TEST(PairSelection, SweepsTheParticlesOfTheNextBatchAhead) {
+  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this machine";
+  // A chain of 1,000 spheres 0.9 apart, each a candidate with the next and the one three on (the
+  // first touches, the second does not): a thread's scans, a batch at a time from candidate 0,
+  // with a sweep. After each scan the sweep has gone as far as the farthest second end of the
+  // candidates a batch ahead of every eight it took, and 64 particles on: so past the second end
+  // of every candidate of the next batch. It stops at the last whole eight.
+  Scene s;
+  const std::size_t n = 1000;
+  for (std::size_t i = 0; i < n; ++i)
+    s.p.add(static_cast<std::int64_t>(i), {0.9 * static_cast<double>(i), 0.0, 0.0}, 0.5, 1000.0, 0);
+  std::vector<PairIndex> pairs;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (const std::uint32_t j : {i + 1, i + 3})
+      if (j < n) pairs.push_back({i, j});
+  s.c.rebuild(pairs, n);
+  s.rows.resize(n);
+  s.rows.copy(s.p, 0, n);
+  const std::size_t size = s.c.size(), last_eight = n / 8 * 8;
+  ParticleSweep sweep = ParticleSweep::from(s.c.pairs[0].i);
+  std::size_t want = 0, scans = 0, ahead_checked = 0;
+  for (std::size_t next = 0; next < size; ++scans) {
+    PairBatch b;
+    std::uint32_t slot[PairBatch::kCapacity];
+    PairSelection out;
+    const std::size_t stop = select_touching_by_eight(s.c, s.p, s.rows.data(), next, size, false,
+                                                      {&sweep, false}, b, slot, out);
+    for (std::size_t k = next; k < stop; k += 8)
+      if (k + PairBatch::kCapacity < size)
+        want = std::max<std::size_t>(want, s.c.pairs[k + PairBatch::kCapacity].j + 64);
+    EXPECT_EQ(sweep.reach, std::min(want, last_eight)) << stop;
+    EXPECT_EQ(sweep.next, (sweep.reach + 7) / 8 * 8) << stop; // (whole eights)
+    for (std::size_t k = stop; k < std::min(size, stop + PairBatch::kCapacity); ++k)
+      if (sweep.next < last_eight) {
+        EXPECT_LT(s.c.pairs[k].j, sweep.next) << k;
+        ++ahead_checked;
+      }
+    next = stop;
+  }
+  EXPECT_GT(scans, 10u);             // the case was there: many batches,
+  EXPECT_GT(ahead_checked, 500u);    // each with a batch ahead,
+  EXPECT_EQ(sweep.next, last_eight); // and the sweep at the end
+}
+
+TEST(PairSelection, SweepsOnlyABedBeyondTheL3Cache) {
+  // A thousand bytes fit any L3 cache of this century, 10 GB none; one core reaches at most
+  // kCoreL3Limit of a socket's L3.
+  EXPECT_FALSE(particle_sweep_pays(1000));
+  EXPECT_TRUE(particle_sweep_pays(std::size_t{10} << 30));
+  EXPECT_TRUE(particle_sweep_pays(kCoreL3Limit + 1));
+  EXPECT_FALSE(particle_sweep_pays(0));
+}
+
+TEST(PairSelection, CountsTheBytesOfAStep) {
+  // 208 bytes a particle; a candidate's pair (8), flag (1) and State (8 a word).
+  const Scene s = scene(1);
+  EXPECT_EQ(step_bytes(s.c, s.p), 40 * 208 + s.c.size() * (8 + 1 + 8 * s.c.state.words()));
 }
 
 TEST(PairSelection, PrefetchesTheStatesOnlyBeyondTheL2Cache) {
