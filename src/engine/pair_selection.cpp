@@ -19,8 +19,8 @@ namespace tamp::engine {
 namespace {
 // How far ahead the sweep looks for the farthest second particle: one batch of candidates (a
 // batch's scan, gather and kernel take a few hundred nanoseconds, more than a fetch from
-// memory); their pairs were prefetched with the States two batches ahead, so reading them here
-// does not wait.
+// memory); their pairs were prefetched with the States two batches ahead (in every bed large
+// enough for the sweep), so reading them here does not wait.
 constexpr std::size_t kLookahead = PairBatch::kCapacity;
 // The States', two batches ahead: the scan of a batch and its gather, which read them, are a
 // batch's candidates apart (64 candidates and 256 gave the gather's wait less back).
@@ -96,9 +96,9 @@ std::size_t select_touching_one_by_one(const ContactStore& c, const ParticleStor
 // Eight candidates per step: a pair (i, j) is one 64-bit word, i in its low half. Each end's
 // position and radius is one row of PositionRadiusRows, loaded whole (engine/position_radius_rows
 // .hpp says why); lanes past `end` take particle 0's rows, and their results are masked off.
-// (Two copies, with and without the prefetches: with a run-time test in the loop instead, the
-// scan without them kept half their cost, 0.97 s against 0.91 over the tabulated law's 5,000
-// steps.)
+// (Two copies, with and without the sweep: with a run-time test in the loop instead, the scan
+// without the particles' prefetches of the time kept half their cost, 0.97 s against 0.91 over
+// the tabulated law's 5,000 steps.)
 namespace {
 template <bool kSweeping>
 [[gnu::target("avx512f")]] std::size_t
