@@ -39,7 +39,7 @@ constexpr bool has_room_for_eight(std::size_t touching, std::size_t opened) noex
 // farthest second end of the candidates a batch ahead. It replaced the prefetches of each
 // touching pair's second particle (five a pair, against about two a particle) and of the rows a
 // batch ahead: 200k particles, one thread, on the AMD EPYC host of 2026-12-22, the touching pairs
-// 19.0 -> 17.2 ns a contact-step, the whole run +8 % (docs/performance.md).
+// 19.9 -> 17.4 ns a contact-step and the whole run +8 % (medians of four; docs/performance.md).
 struct ParticleSweep {
   std::size_t next = 0;  // the first particle not yet prefetched (whole eights)
   std::size_t reach = 0; // how far the sweep is to go
