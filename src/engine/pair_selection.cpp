@@ -193,20 +193,23 @@ std::size_t step_bytes(const ContactStore& c, const ParticleStore& p) noexcept {
   return p.size() * kPerParticle + c.size() * per_candidate;
 }
 
+namespace {
+// A cache's size as sysconf reports it (`name`: _SC_LEVEL2_CACHE_SIZE, ...), or `otherwise`.
+std::size_t reported_cache_bytes(int name, std::size_t otherwise) noexcept {
+  const long reported = sysconf(name);
+  return reported > 0 ? static_cast<std::size_t>(reported) : otherwise;
+}
+} // namespace
+
 bool particle_sweep_pays(std::size_t bytes) noexcept {
-  static const std::size_t l3_bytes = [] {
-    const long reported = sysconf(_SC_LEVEL3_CACHE_SIZE);
-    return reported > 0 ? std::min(static_cast<std::size_t>(reported), kCoreL3Limit)
-                        : std::size_t{8} << 20;
-  }();
+  static const std::size_t l3_bytes =
+      std::min(reported_cache_bytes(_SC_LEVEL3_CACHE_SIZE, std::size_t{8} << 20), kCoreL3Limit);
   return bytes > l3_bytes;
 }
 
 bool states_prefetch_pay(std::size_t bytes) noexcept {
-  static const std::size_t l2_bytes = [] {
-    const long reported = sysconf(_SC_LEVEL2_CACHE_SIZE);
-    return reported > 0 ? static_cast<std::size_t>(reported) : std::size_t{1} << 20;
-  }();
+  static const std::size_t l2_bytes =
+      reported_cache_bytes(_SC_LEVEL2_CACHE_SIZE, std::size_t{1} << 20);
   return bytes > l2_bytes;
 }
 
